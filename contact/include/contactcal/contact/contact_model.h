@@ -1,0 +1,186 @@
+// ContactModel: one sub-model per slot, and the evaluation of a whole contact.
+//
+//   ContactModel<double> model = parameters.particle_wall();   // slots chosen by name, resolved
+//   ContactState<double> state;                                // history of this contact
+//   auto geometry = sphere_wall_geometry(...);
+//   auto kinematics = contact_kinematics(geometry, v_i, w_i, v_wall, zero);
+//   ContactForces<double> f = model.evaluate(geometry, kinematics, state, dt);
+//
+// evaluate() is the only place where the slots are combined; the two-body integrator, the fits
+// and the bed all call it (one law, one implementation).
+#pragma once
+
+#include <string>
+#include <variant>
+
+#include "contactcal/contact/adhesion.h"
+#include "contactcal/contact/kinematics.h"
+#include "contactcal/contact/materials.h"
+#include "contactcal/contact/normal.h"
+#include "contactcal/contact/rolling_torsion.h"
+#include "contactcal/contact/sinter.h"
+#include "contactcal/contact/sliding.h"
+#include "contactcal/contact/state.h"
+
+namespace contactcal {
+
+template <class T>
+using NormalSlot = std::variant<LinearNormal<T>, HertzNormal<T>, LudingPlasticNormal<T>>;
+template <class T>
+using AdhesionSlot = std::variant<NoAdhesion<T>, LinearReversibleAdhesion<T>, DmtAdhesion<T>>;
+template <class T>
+using SlidingSlot = std::variant<NoSliding<T>, LinearSliding<T>, MindlinSliding<T>,
+                                 MindlinDeresiewiczSliding<T>>;
+template <class T>
+using RollingSlot = std::variant<NoTorque<T>, LinearRolling<T>>;
+template <class T>
+using TorsionSlot = std::variant<NoTorque<T>, LinearTorsion<T>>;
+template <class T>
+using SinterSlot = std::variant<NoSinter<T>, PowerLawSinter<T>, WlfPowerLawSinter<T>>;
+
+// What one evaluation of a contact gives. Force and torques act on i; j receives -force_on_i
+// and torque_on_j (about its own centre).
+template <class T>
+struct ContactForces {
+  Vec3<T> force_on_i = Vec3<T>::Zero();
+  Vec3<T> torque_on_i = Vec3<T>::Zero();
+  Vec3<T> torque_on_j = Vec3<T>::Zero();
+  T normal_force{0.0};        // f^n of Eq. 6, > 0 repulsive
+  T repulsion{0.0};           // f_ep
+  T adhesion{0.0};            // f_a
+  T normal_load{0.0};         // f^n + f_a, the load of the yield criteria (>= 0)
+  Vec3<T> sliding_force = Vec3<T>::Zero();
+  Vec3<T> rolling_torque = Vec3<T>::Zero();  // M^ro on i
+  Vec3<T> torsion_torque = Vec3<T>::Zero();  // M^to on i
+  T sinter_rate{0.0};         // d(delta_p)/dt
+  bool active = false;        // inside the interaction range
+};
+
+template <class T>
+struct ContactModel {
+  NormalSlot<T> normal = LinearNormal<T>{};
+  AdhesionSlot<T> adhesion = NoAdhesion<T>{};
+  SlidingSlot<T> sliding = NoSliding<T>{};
+  RollingSlot<T> rolling = NoTorque<T>{};
+  TorsionSlot<T> torsion = NoTorque<T>{};
+  SinterSlot<T> sinter = NoSinter<T>{};
+
+  // Fills derived parameters (E*, G* from the two materials, k_c from the normal stiffness) and
+  // refuses incompatible slot choices; throws InputError naming the slot.
+  void resolve(const Material& material_i, const Material& material_j);
+
+  // The gap up to which the contact still acts [m] (adhesion's tensile tail).
+  double interaction_range() const {
+    return std::visit([](const auto& a) { return a.range(); }, adhesion);
+  }
+  // Collision time of the normal law [s] for the time-step rule (impact_speed only for Hertz).
+  double collision_time(double effective_mass, double reduced_radius, double impact_speed) const {
+    return std::visit(
+        [&](const auto& n) { return n.collision_time(effective_mass, reduced_radius, impact_speed); },
+        normal);
+  }
+
+  // One step of one contact: forces from the current geometry and motion, history advanced by dt.
+  ContactForces<T> evaluate(const ContactGeometry<T>& g, const ContactKinematics<T>& k,
+                            ContactState<T>& s, double dt, double temperature = 293.15) const;
+
+  template <class U>
+  ContactModel<U> cast() const;
+};
+
+template <class T>
+ContactForces<T> ContactModel<T>::evaluate(const ContactGeometry<T>& g,
+                                           const ContactKinematics<T>& k, ContactState<T>& s,
+                                           double dt, double temperature) const {
+  ContactForces<T> out;
+  if (!(value_of(g.overlap) > -interaction_range())) {
+    // Out of range: the contact is gone. Eq. 8 lets delta_p follow delta below zero; the Luding
+    // 2008 history ends with the contact, as in MercuryDPM.
+    s.in_contact = false;
+    s.plastic_overlap = T(0.0);
+    s.max_overlap = T(0.0);
+    return out;
+  }
+  if (!s.in_contact) s.reset_springs();
+  s.in_contact = true;
+  out.active = true;
+
+  // Eq. 6: f^n = f_ep - gamma^n v^n - f_a
+  out.repulsion = std::visit([&](const auto& n) { return n.repulsion(g, s); }, normal);
+  const T damping = g.overlap > 0.0
+                        ? std::visit([&](const auto& n) { return n.damping_coefficient(g); }, normal)
+                        : T(0.0);
+  out.adhesion = std::visit([&](const auto& a) { return a.force(g); }, adhesion);
+  const T non_adhesive = out.repulsion - damping * k.normal_velocity;
+  out.normal_force = non_adhesive - out.adhesion;
+  // Eq. 11a-b act on f^n + f_a; a dashpot pulling the surfaces together does not load them.
+  out.normal_load = max_of(non_adhesive, T(0.0));
+
+  s.sliding_spring = rotate_into_tangent_plane(s.sliding_spring, g.normal);
+  s.rolling_spring = rotate_into_tangent_plane(s.rolling_spring, g.normal);
+  s.torsion_spring = rotate_onto_normal(s.torsion_spring, g.normal);
+  out.sliding_force = std::visit(
+      [&](const auto& m) { return m.force(g, k.sliding_velocity, out.normal_load, dt, s); },
+      sliding);
+  out.rolling_torque = std::visit(
+      [&](const auto& m) {
+        return m.torque(g, k.rolling_velocity, out.normal_load, dt, s.rolling_spring);
+      },
+      rolling);
+  out.torsion_torque = std::visit(
+      [&](const auto& m) {
+        return m.torque(g, k.torsion_velocity, out.normal_load, dt, s.torsion_spring);
+      },
+      torsion);
+
+  // Eq. 13, explicit in time, capped at delta_* (resolve() guarantees a chapter-form plastic law).
+  if (sinter.index() != 0) {
+    const T pull_off = std::visit([&](const auto& a) { return a.pull_off(g); }, adhesion);
+    out.sinter_rate = std::visit(
+        [&](const auto& m) { return m.rate(g, out.repulsion, pull_off, temperature); }, sinter);
+    const auto& plastic = std::get<LudingPlasticNormal<T>>(normal);
+    s.plastic_overlap = min_of(T(s.plastic_overlap + out.sinter_rate * dt), plastic.delta_max);
+  }
+
+  out.force_on_i = out.normal_force * g.normal + out.sliding_force;
+  out.torque_on_i = g.to_contact_i.cross(out.sliding_force) + out.rolling_torque + out.torsion_torque;
+  out.torque_on_j =
+      g.to_contact_j.cross(Vec3<T>(-out.sliding_force)) - out.rolling_torque - out.torsion_torque;
+  return out;
+}
+
+template <class T>
+template <class U>
+ContactModel<U> ContactModel<T>::cast() const {
+  ContactModel<U> out;
+  auto convert = [](const auto& slot, auto& target) {
+    std::visit([&](const auto& model) { target = cast_model<U>(model); }, slot);
+  };
+  convert(normal, out.normal);
+  convert(adhesion, out.adhesion);
+  convert(sliding, out.sliding);
+  convert(rolling, out.rolling);
+  convert(torsion, out.torsion);
+  convert(sinter, out.sinter);
+  return out;
+}
+
+// The slot names of parameter files, in file order.
+inline constexpr std::array<std::string_view, 6> kSlotNames{"normal",  "adhesion", "sliding",
+                                                            "rolling", "torsion",  "sinter"};
+
+// Builds the sub-model `model_name` of `slot` from the values a file gave for it.
+void set_slot(ContactModel<double>& model, std::string_view slot, std::string_view model_name,
+              const NamedValues& values);
+
+// The model's sub-model names and parameters, slot by slot, as a parameter file would state them.
+struct SlotDescription {
+  std::string slot;
+  std::string model;
+  std::vector<std::pair<std::string, double>> numbers;  // SI values
+  std::vector<std::pair<std::string, std::string>> choices;
+  std::vector<std::string> units;  // one per number
+};
+std::vector<SlotDescription> describe(const ContactModel<double>& model);
+
+}  // namespace contactcal

@@ -1,0 +1,82 @@
+// Contact geometry of two spheres, or of a sphere and a plane (chapter, "Notation").
+//
+// Conventions used everywhere in contactcal:
+//  - `normal` is the unit vector from the counterpart j towards particle i
+//    (n = (r_i - r_j) / |r_i - r_j|, or the wall's outward normal);
+//  - `overlap` delta > 0 in contact, < 0 for a gap;
+//  - `contact_point` c = r_i - (r_i - delta/2) n (the chapter's corrected radius r_i - delta/2);
+//  - `to_contact_i` = c - r_i, the lever arm of a force acting on i at c (the chapter's branch
+//    vector is its negative), and `to_contact_j` = c - r_j for a second sphere.
+#pragma once
+
+#include <cmath>
+
+#include "contactcal/contact/scalar.h"
+
+namespace contactcal {
+
+template <class T>
+struct ContactGeometry {
+  T overlap{};
+  Vec3<T> normal = Vec3<T>::UnitZ().template cast<T>();
+  Vec3<T> contact_point = Vec3<T>::Zero();
+  Vec3<T> to_contact_i = Vec3<T>::Zero();
+  Vec3<T> to_contact_j = Vec3<T>::Zero();
+  // Reduced radius R* = r_i r_j / (r_i + r_j); for a wall R* = r_i (reading notes).
+  T reduced_radius{};
+  // Harmonic-mean radius r_bar = 2 r_i r_j / (r_i + r_j) = 2 R*; for a wall r_bar = 2 r_i.
+  T harmonic_mean_radius{};
+  // Effective mass m_ij = m_i m_j / (m_i + m_j) (chapter, printed m_i m_i); for a wall m_i.
+  T effective_mass{};
+
+  // Hertz contact radius a = sqrt(R* delta) (chapter "Normal Contact Force"), 0 out of contact.
+  T contact_radius() const {
+    using std::sqrt;
+    return overlap > 0.0 ? sqrt(reduced_radius * overlap) : T(0.0);
+  }
+  // Sinter neck radius x = sqrt(2) a = sqrt(r_bar delta) (reading notes), 0 out of contact.
+  T neck_radius() const {
+    using std::sqrt;
+    return overlap > 0.0 ? sqrt(harmonic_mean_radius * overlap) : T(0.0);
+  }
+};
+
+// Two spheres i and j (centres, radii, masses).
+template <class T>
+ContactGeometry<T> sphere_sphere_geometry(const Vec3<T>& centre_i, T radius_i, T mass_i,
+                                          const Vec3<T>& centre_j, T radius_j, T mass_j) {
+  ContactGeometry<T> g;
+  const Vec3<T> separation = centre_i - centre_j;
+  const T distance = safe_norm(separation);
+  // Chapter "Notation": delta = r_i + r_j - |r_i - r_j|, n = (r_i - r_j) / |r_i - r_j|.
+  g.overlap = radius_i + radius_j - distance;
+  if (distance > 0.0) g.normal = separation / distance;
+  const T corrected_radius_i = radius_i - 0.5 * g.overlap;
+  g.contact_point = centre_i - corrected_radius_i * g.normal;
+  g.to_contact_i = g.contact_point - centre_i;
+  g.to_contact_j = g.contact_point - centre_j;
+  g.reduced_radius = radius_i * radius_j / (radius_i + radius_j);
+  g.harmonic_mean_radius = 2.0 * g.reduced_radius;
+  g.effective_mass = mass_i * mass_j / (mass_i + mass_j);
+  return g;
+}
+
+// A sphere i and a plane through `wall_point` with outward unit normal `wall_normal`; the sphere is
+// on the outward side. The plane is rigid and of infinite mass; `to_contact_j` is left zero.
+template <class T>
+ContactGeometry<T> sphere_wall_geometry(const Vec3<T>& centre_i, T radius_i, T mass_i,
+                                        const Vec3<T>& wall_point, const Vec3<T>& wall_normal) {
+  ContactGeometry<T> g;
+  // Reading notes (chapter's sign fixed): delta = r_i - (r_i - r_w) . n_w.
+  g.overlap = radius_i - (centre_i - wall_point).dot(wall_normal);
+  g.normal = wall_normal;
+  const T corrected_radius_i = radius_i - 0.5 * g.overlap;
+  g.contact_point = centre_i - corrected_radius_i * g.normal;
+  g.to_contact_i = g.contact_point - centre_i;
+  g.reduced_radius = radius_i;
+  g.harmonic_mean_radius = 2.0 * radius_i;
+  g.effective_mass = mass_i;
+  return g;
+}
+
+}  // namespace contactcal

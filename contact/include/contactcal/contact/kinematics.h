@@ -1,0 +1,58 @@
+// Objective decomposition of the relative motion at a contact (chapter Eq. 2-5, Luding 2008).
+#pragma once
+
+#include "contactcal/contact/geometry.h"
+
+namespace contactcal {
+
+template <class T>
+struct ContactKinematics {
+  // v^n = v . n (Eq. 2): positive when the surfaces separate, so d(delta)/dt = -v^n. The chapter
+  // prints d(delta)/dt = v^n (Eq. 4), which contradicts its own dashpot sign in Eq. 6.
+  T normal_velocity{};
+  Vec3<T> sliding_velocity = Vec3<T>::Zero();  // v^l = v - v^n n (Eq. 3a)
+  Vec3<T> rolling_velocity = Vec3<T>::Zero();  // v^ro = R* (omega_ij x n) (Eq. 3b)
+  Vec3<T> torsion_velocity = Vec3<T>::Zero();  // v^to = R* (omega_ij . n) n (Eq. 3c)
+};
+
+// Velocities and angular velocities of i and of the counterpart j (a wall: its translation velocity
+// and zero spin). The surface velocity at the contact is v_k + omega_k x (c - r_k).
+template <class T>
+ContactKinematics<T> contact_kinematics(const ContactGeometry<T>& g, const Vec3<T>& velocity_i,
+                                        const Vec3<T>& spin_i, const Vec3<T>& velocity_j,
+                                        const Vec3<T>& spin_j) {
+  ContactKinematics<T> k;
+  const Vec3<T> surface_velocity_i = velocity_i + spin_i.cross(g.to_contact_i);
+  const Vec3<T> surface_velocity_j = velocity_j + spin_j.cross(g.to_contact_j);
+  const Vec3<T> relative_velocity = surface_velocity_i - surface_velocity_j;
+  const Vec3<T> relative_spin = spin_i - spin_j;
+  // Eq. 2
+  k.normal_velocity = relative_velocity.dot(g.normal);
+  // Eq. 3a
+  k.sliding_velocity = relative_velocity - k.normal_velocity * g.normal;
+  // Eq. 3b, with r the reduced radius R* (Luding 2008)
+  k.rolling_velocity = g.reduced_radius * relative_spin.cross(g.normal);
+  // Eq. 3c
+  k.torsion_velocity = g.reduced_radius * relative_spin.dot(g.normal) * g.normal;
+  return k;
+}
+
+// Keeps a tangential spring perpendicular to the current normal as the contact rotates, with its
+// length unchanged (Luding 2008, Granular Matter 10:235, Sec. 2.3).
+template <class T>
+Vec3<T> rotate_into_tangent_plane(const Vec3<T>& spring, const Vec3<T>& normal) {
+  const T length = safe_norm(spring);
+  Vec3<T> projected = spring - spring.dot(normal) * normal;
+  const T projected_length = safe_norm(projected);
+  if (projected_length > 0.0) projected *= length / projected_length;
+  return projected;
+}
+
+// Keeps a torsion spring parallel to the current normal, with its signed length unchanged.
+template <class T>
+Vec3<T> rotate_onto_normal(const Vec3<T>& spring, const Vec3<T>& normal) {
+  const T signed_length = spring.dot(normal) < 0.0 ? -safe_norm(spring) : safe_norm(spring);
+  return signed_length * normal;
+}
+
+}  // namespace contactcal

@@ -1,0 +1,3 @@
+add_library(contactcal_experiments src/impact.cpp)
+target_include_directories(contactcal_experiments PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
+target_link_libraries(contactcal_experiments PUBLIC contactcal_contact)

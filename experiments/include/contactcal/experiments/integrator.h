@@ -1,0 +1,296 @@
+// The two-body integrator: spheres with 6 degrees of freedom against planes (substrate, flat
+// indenter, rail walls) or each other, advanced with velocity Verlet.
+//
+//   TwoBodySystem<double> system;
+//   std::size_t ball = system.add_sphere(Sphere<double>::from(particle, position, velocity));
+//   std::size_t floor = system.add_plane(Plane<double>::fixed(origin, up));
+//   system.add_contact(ball, floor, parameters.particle_wall());
+//   system.set_time_step(system.collision_time_step(impact_speed));
+//   while (...) system.step();
+//
+// All forces come from ContactModel::evaluate (contact/); the integrator only moves bodies.
+// A plane is either displacement-controlled (a prescribed velocity as a function of time) or
+// load-controlled along its normal (a servo body of given mass pushed by a prescribed load).
+#pragma once
+
+#include <cmath>
+#include <functional>
+#include <string>
+#include <vector>
+
+#include "contactcal/contact/contact_model.h"
+#include "contactcal/contact/parameter_set.h"
+
+namespace contactcal {
+
+template <class T>
+struct Sphere {
+  T radius{};
+  T mass{};
+  T moment_of_inertia{};  // solid sphere (2/5) m r^2
+  Vec3<T> position = Vec3<T>::Zero();
+  Vec3<T> velocity = Vec3<T>::Zero();
+  Vec3<T> spin = Vec3<T>::Zero();  // angular velocity [rad/s]
+  Vec3<T> rotation = Vec3<T>::Zero();  // integrated angle vector (small rotations; for output) [rad]
+  bool free = true;  // a fixed sphere keeps its velocity and spin
+  Vec3<T> force = Vec3<T>::Zero();   // last total force [N]
+  Vec3<T> torque = Vec3<T>::Zero();  // last total torque [N m]
+
+  static Sphere from(const Particle& particle, const Vec3<T>& position,
+                     const Vec3<T>& velocity = Vec3<T>::Zero()) {
+    Sphere s;
+    s.radius = T(particle.radius);
+    s.mass = T(particle.mass());
+    s.moment_of_inertia = T(particle.moment_of_inertia());
+    s.position = position;
+    s.velocity = velocity;
+    return s;
+  }
+};
+
+template <class T>
+struct Plane {
+  Vec3<T> point = Vec3<T>::Zero();
+  Vec3<T> normal = Vec3<T>::UnitZ();  // outward unit normal, towards the spheres
+  Vec3<T> velocity = Vec3<T>::Zero();
+  // Displacement control: velocity(t) [m/s]; empty: the plane keeps its velocity.
+  std::function<Vec3<double>(double)> prescribed_velocity;
+  // Load control along the normal: the plane moves along n so that the spheres push back with
+  // `load(t)` [N] (compressive > 0). Its servo mass [kg] and damping [N s/m] set how fast.
+  std::function<double(double)> load;
+  T servo_mass{0.0};
+  T servo_damping{0.0};
+  Vec3<T> force = Vec3<T>::Zero();  // last force the spheres exert on the plane [N]
+
+  static Plane fixed(const Vec3<T>& point, const Vec3<T>& normal) {
+    Plane p;
+    p.point = point;
+    p.normal = normal.normalized();
+    return p;
+  }
+};
+
+template <class T>
+struct Contact {
+  std::size_t sphere = 0;           // body i
+  std::size_t counterpart = 0;      // a sphere or a plane index
+  bool with_plane = false;
+  ContactModel<T> model;
+  ContactState<T> state;
+  ContactForces<T> last;            // the last evaluation
+  ContactGeometry<T> geometry;      // at the last evaluation
+};
+
+template <class T>
+class TwoBodySystem {
+ public:
+  std::size_t add_sphere(const Sphere<T>& sphere) {
+    spheres_.push_back(sphere);
+    return spheres_.size() - 1;
+  }
+  std::size_t add_plane(const Plane<T>& plane) {
+    planes_.push_back(plane);
+    return planes_.size() - 1;
+  }
+  // A contact between sphere i and plane p (with_plane) or sphere j.
+  std::size_t add_contact(std::size_t sphere, std::size_t counterpart, bool with_plane,
+                          const ContactModel<T>& model) {
+    contacts_.push_back({sphere, counterpart, with_plane, model, {}, {}, {}});
+    return contacts_.size() - 1;
+  }
+
+  void set_gravity(const Vec3<T>& g) { gravity_ = g; }
+  void set_temperature(std::function<double(double)> temperature) {
+    temperature_ = std::move(temperature);
+  }
+  void set_time_step(double dt) {
+    if (!(dt > 0.0) || !std::isfinite(dt))
+      throw InputError("time step = " + std::to_string(dt) + " s: expected a finite value > 0");
+    dt_ = dt;
+  }
+  double time_step() const { return dt_; }
+  double time() const { return time_; }
+
+  // Shortest collision time over the contacts [s] at `impact_speed` (Hertz needs a speed).
+  double collision_time(double impact_speed) const;
+  // The time-step rule: t_c / divisions, t_c/50 by default. Warns (see warnings()) above t_c/10.
+  double collision_time_step(double impact_speed, double divisions = 50.0);
+  const std::vector<std::string>& warnings() const { return warnings_; }
+
+  // Evaluates every contact at the current positions without advancing the time.
+  void compute_forces() { compute_forces(0.0); }
+  void step();
+
+  std::vector<Sphere<T>>& spheres() { return spheres_; }
+  std::vector<Plane<T>>& planes() { return planes_; }
+  std::vector<Contact<T>>& contacts() { return contacts_; }
+  const std::vector<Sphere<T>>& spheres() const { return spheres_; }
+  const std::vector<Plane<T>>& planes() const { return planes_; }
+  const std::vector<Contact<T>>& contacts() const { return contacts_; }
+
+  // Total kinetic energy of the free spheres [J].
+  T kinetic_energy() const {
+    T energy(0.0);
+    for (const auto& s : spheres_)
+      if (s.free)
+        energy += 0.5 * s.mass * s.velocity.squaredNorm() +
+                  0.5 * s.moment_of_inertia * s.spin.squaredNorm();
+    return energy;
+  }
+
+ private:
+  void compute_forces(double history_dt);
+  void check_finite() const;
+
+  std::vector<Sphere<T>> spheres_;
+  std::vector<Plane<T>> planes_;
+  std::vector<Contact<T>> contacts_;
+  Vec3<T> gravity_ = Vec3<T>::Zero();
+  std::function<double(double)> temperature_;
+  std::vector<std::string> warnings_;
+  double dt_ = 0.0;
+  double time_ = 0.0;
+  bool forces_ready_ = false;
+};
+
+template <class T>
+double TwoBodySystem<T>::collision_time(double impact_speed) const {
+  double shortest = kInfinity;
+  for (const auto& c : contacts_) {
+    const auto& si = spheres_[c.sphere];
+    double mass = value_of(si.mass), reduced_radius = value_of(si.radius);
+    if (!c.with_plane) {
+      const auto& sj = spheres_[c.counterpart];
+      const double mj = value_of(sj.mass);
+      if (sj.free) mass = mass * mj / (mass + mj);
+      reduced_radius = reduced_radius * value_of(sj.radius) / (reduced_radius + value_of(sj.radius));
+    }
+    shortest = std::min(shortest, c.model.collision_time(mass, reduced_radius, impact_speed));
+  }
+  return shortest;
+}
+
+template <class T>
+double TwoBodySystem<T>::collision_time_step(double impact_speed, double divisions) {
+  const double tc = collision_time(impact_speed);
+  if (!std::isfinite(tc))
+    throw InputError("the collision time is not finite (overdamped contact or no contact): "
+                     "give the time step explicitly");
+  if (divisions < 10.0)
+    warnings_.push_back("time step t_c/" + std::to_string(divisions) +
+                        " is above t_c/10: the collision is resolved by fewer than 10 steps and "
+                        "forces and restitution will be inaccurate");
+  set_time_step(tc / divisions);
+  return dt_;
+}
+
+template <class T>
+void TwoBodySystem<T>::compute_forces(double history_dt) {
+  for (auto& s : spheres_) {
+    s.force = s.mass * gravity_;
+    s.torque.setZero();
+  }
+  for (auto& p : planes_) p.force.setZero();
+  const double temperature = temperature_ ? temperature_(time_) : 293.15;
+  for (auto& c : contacts_) {
+    auto& si = spheres_[c.sphere];
+    if (c.with_plane) {
+      auto& plane = planes_[c.counterpart];
+      c.geometry = sphere_wall_geometry(si.position, si.radius, si.mass, plane.point, plane.normal);
+      const Vec3<T> no_spin = Vec3<T>::Zero();
+      const auto kinematics =
+          contact_kinematics(c.geometry, si.velocity, si.spin, plane.velocity, no_spin);
+      c.last = c.model.evaluate(c.geometry, kinematics, c.state, history_dt, temperature);
+      si.force += c.last.force_on_i;
+      si.torque += c.last.torque_on_i;
+      plane.force -= c.last.force_on_i;
+    } else {
+      auto& sj = spheres_[c.counterpart];
+      c.geometry =
+          sphere_sphere_geometry(si.position, si.radius, si.mass, sj.position, sj.radius, sj.mass);
+      if (!sj.free) c.geometry.effective_mass = si.mass;
+      const auto kinematics = contact_kinematics(c.geometry, si.velocity, si.spin, sj.velocity, sj.spin);
+      c.last = c.model.evaluate(c.geometry, kinematics, c.state, history_dt, temperature);
+      si.force += c.last.force_on_i;
+      si.torque += c.last.torque_on_i;
+      sj.force -= c.last.force_on_i;
+      sj.torque += c.last.torque_on_j;
+    }
+  }
+  forces_ready_ = true;
+}
+
+template <class T>
+void TwoBodySystem<T>::check_finite() const {
+  for (std::size_t i = 0; i < spheres_.size(); ++i) {
+    const auto& s = spheres_[i];
+    if (!std::isfinite(value_of(s.position.squaredNorm())) ||
+        !std::isfinite(value_of(s.velocity.squaredNorm())))
+      throw Error("simulation became unstable at t = " + std::to_string(time_) + " s: sphere " +
+                  std::to_string(i) +
+                  " has a non-finite position or velocity; reduce the time step or the stiffness");
+  }
+  for (const auto& c : contacts_)
+    if (value_of(c.geometry.overlap) > value_of(spheres_[c.sphere].radius))
+      throw Error("simulation became unstable at t = " + std::to_string(time_) +
+                  " s: overlap exceeds the particle radius; reduce the time step or raise the "
+                  "stiffness");
+}
+
+// Velocity Verlet (Allen & Tildesley 1987): half kick, drift, forces at the new positions with
+// the half-step velocities (as LAMMPS does for velocity-dependent contact forces), half kick.
+template <class T>
+void TwoBodySystem<T>::step() {
+  if (!(dt_ > 0.0)) throw Error("TwoBodySystem::step: no time step set");
+  if (!forces_ready_) compute_forces(0.0);
+  const double half = 0.5 * dt_;
+  for (auto& s : spheres_) {
+    if (!s.free) continue;
+    s.velocity += (half / s.mass) * s.force;
+    s.spin += (half / s.moment_of_inertia) * s.torque;
+  }
+  for (auto& p : planes_) {
+    if (p.load) {
+      // Servo along n: M a = load - (force of the spheres on the plane) . n - C v_n
+      const T normal_speed = p.velocity.dot(p.normal);
+      const T push = T(p.load(time_)) + p.force.dot(p.normal) - p.servo_damping * normal_speed;
+      p.velocity += ((half / p.servo_mass) * push) * p.normal;
+    }
+  }
+  for (auto& s : spheres_) {
+    s.position += dt_ * s.velocity;
+    s.rotation += dt_ * s.spin;
+  }
+  const double next_time = time_ + dt_;
+  for (auto& p : planes_) {
+    if (p.prescribed_velocity) {
+      const Vec3<double> v = p.prescribed_velocity(time_ + half);
+      Vec3<T> tangential = v.cast<T>();
+      if (p.load) {
+        // Load control keeps its normal motion; the prescription moves it sideways only.
+        tangential -= tangential.dot(p.normal) * p.normal;
+        p.velocity = tangential + p.velocity.dot(p.normal) * p.normal;
+      } else {
+        p.velocity = tangential;
+      }
+    }
+    p.point += dt_ * p.velocity;
+  }
+  time_ = next_time;
+  compute_forces(dt_);
+  for (auto& s : spheres_) {
+    if (!s.free) continue;
+    s.velocity += (half / s.mass) * s.force;
+    s.spin += (half / s.moment_of_inertia) * s.torque;
+  }
+  for (auto& p : planes_) {
+    if (p.load) {
+      const T normal_speed = p.velocity.dot(p.normal);
+      const T push = T(p.load(time_)) + p.force.dot(p.normal) - p.servo_damping * normal_speed;
+      p.velocity += ((half / p.servo_mass) * push) * p.normal;
+    }
+  }
+  check_finite();
+}
+
+}  // namespace contactcal

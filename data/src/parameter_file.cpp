@@ -172,9 +172,9 @@ void apply_override(ParameterDocument& doc, const std::string& assignment) {
   if (!is_slot(group))
     throw InputError(where + ": unknown group \"" + group + "\"; expected " + known_top_level());
   auto& values = doc.slot_values[group];
-  values.source = "--set";
+  values.source = doc.source + " with --set " + assignment;
   if (name == "model") {
-    if (doc.slot_models[group] != text) values = NamedValues{{}, {}, "--set"};
+    if (doc.slot_models[group] != text) values = NamedValues{{}, {}, values.source};
     doc.slot_models[group] = text;
     return;
   }

@@ -66,16 +66,24 @@ Curve simulate_impact(const ParameterSet& parameters, const ImpactConfig& config
 
   system.compute_forces();
   record();
-  double max_overlap = 0.0, max_force = 0.0, contact_start = -1.0, contact_end = -1.0;
+  double max_overlap = 0.0, max_force = 0.0, contact_start = -1.0, contact_end = -1.0,
+         contact_release = -1.0;
   double next_output = config.output_interval;
   // Time to close the gap, then at most 20 collision times (an overdamped or adhesive contact may
   // never separate: the run then ends with the particle captured).
   const double time_limit = gap / config.normal_speed + 20.0 * dt * config.steps_per_collision;
+  double previous_overlap = system.contacts().front().geometry.overlap;
   while (system.time() < time_limit) {
     system.step();
     const auto& contact = system.contacts().front();
-    const bool touching = contact.geometry.overlap > 0.0;
-    if (touching && contact_start < 0.0) contact_start = system.time() - dt;
+    const double overlap = contact.geometry.overlap;
+    const bool touching = overlap > 0.0;
+    // Touch and release times interpolated linearly within the step where the overlap crosses 0.
+    if (touching && contact_start < 0.0)
+      contact_start = system.time() - dt * overlap / (overlap - previous_overlap);
+    if (!touching && contact_start >= 0.0 && previous_overlap > 0.0)
+      contact_release = system.time() - dt * overlap / (overlap - previous_overlap);
+    previous_overlap = overlap;
     if (touching) {
       max_overlap = std::max(max_overlap, contact.geometry.overlap);
       max_force = std::max(max_force, contact.last.normal_force);
@@ -95,8 +103,9 @@ Curve simulate_impact(const ParameterSet& parameters, const ImpactConfig& config
   curve.results.push_back({"max_overlap", max_overlap, "m", "largest overlap"});
   curve.results.push_back({"max_normal_force", max_force, "N", "largest normal force f^n"});
   const bool separated = contact_end > 0.0;
-  curve.results.push_back({"contact_duration", separated ? contact_end - contact_start : kInfinity,
-                           "s", "time from first touch to separation"});
+  curve.results.push_back({"contact_duration",
+                           contact_release > 0.0 ? contact_release - contact_start : kInfinity, "s",
+                           "time with positive overlap, from touch to release"});
   curve.results.push_back({"normal_restitution", separated ? rebound.z() / config.normal_speed : 0.0,
                            "1", "rebound over approach normal speed"});
   curve.results.push_back({"rebound_tangential_velocity", rebound.x(), "m/s",

@@ -44,7 +44,8 @@ Vec3<T> rotate_into_tangent_plane(const Vec3<T>& spring, const Vec3<T>& normal) 
   const T length = safe_norm(spring);
   Vec3<T> projected = spring - spring.dot(normal) * normal;
   const T projected_length = safe_norm(projected);
-  if (projected_length > 0.0) projected *= length / projected_length;
+  // A spring (nearly) along the normal has no tangential part left to rotate.
+  if (projected_length > 1e-10 * length) projected *= length / projected_length;
   return projected;
 }
 

@@ -132,8 +132,9 @@ void validate(const Model& model, std::string_view where) {
                          "): " + std::string(info.description));
       if (!info.range.contains(x))
         throw InputError(std::string(where) + "." + std::string(Model::model_name) + "." +
-                         std::string(info.name) + " = " + detail::format_number(x) + " " +
-                         std::string(info.unit) + " is out of range: expected " +
+                         std::string(info.name) + " = " + detail::format_number(x) +
+                         (info.unit == "1" ? "" : " " + std::string(info.unit)) +
+                         " is out of range: expected " +
                          info.range.describe());
     }
   });

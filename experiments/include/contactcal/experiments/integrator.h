@@ -35,6 +35,8 @@ struct Sphere {
   bool free = true;  // a fixed sphere keeps its velocity and spin
   Vec3<T> force = Vec3<T>::Zero();   // last total force [N]
   Vec3<T> torque = Vec3<T>::Zero();  // last total torque [N m]
+  Vec3<T> half_step_velocity = Vec3<T>::Zero();  // scratch of the integrator
+  Vec3<T> half_step_spin = Vec3<T>::Zero();
 
   static Sphere from(const Particle& particle, const Vec3<T>& position,
                      const Vec3<T>& velocity = Vec3<T>::Zero()) {
@@ -237,8 +239,8 @@ void TwoBodySystem<T>::check_finite() const {
                   "stiffness");
 }
 
-// Velocity Verlet (Allen & Tildesley 1987): half kick, drift, forces at the new positions with
-// the half-step velocities (as LAMMPS does for velocity-dependent contact forces), half kick.
+// Velocity Verlet (Allen & Tildesley 1987): half kick, drift, forces at the new positions, half
+// kick. Velocity-dependent forces see a predicted full-step velocity (see below).
 template <class T>
 void TwoBodySystem<T>::step() {
   if (!(dt_ > 0.0)) throw Error("TwoBodySystem::step: no time step set");
@@ -277,7 +279,20 @@ void TwoBodySystem<T>::step() {
     p.point += dt_ * p.velocity;
   }
   time_ = next_time;
+  // Dashpots need the velocity at t + dt, not the half-step one (which would make the restitution
+  // wrong at first order in dt): evaluate the contacts with the predictor v + dt/2 a(t).
+  for (auto& s : spheres_) {
+    s.half_step_velocity = s.velocity;
+    s.half_step_spin = s.spin;
+    if (!s.free) continue;
+    s.velocity += (half / s.mass) * s.force;
+    s.spin += (half / s.moment_of_inertia) * s.torque;
+  }
   compute_forces(dt_);
+  for (auto& s : spheres_) {
+    s.velocity = s.half_step_velocity;
+    s.spin = s.half_step_spin;
+  }
   for (auto& s : spheres_) {
     if (!s.free) continue;
     s.velocity += (half / s.mass) * s.force;

@@ -1,0 +1,2 @@
+add_executable(contact_bench contact_bench.cpp)
+target_link_libraries(contact_bench PRIVATE contactcal_experiments benchmark::benchmark benchmark::benchmark_main)

@@ -88,12 +88,11 @@ TEST(ContactModel, AutomaticDerivativeThroughThePlasticRootMatchesFiniteDifferen
     using T = decltype(k1);
     LudingPlasticNormal<T> law{k1, T(5000.0), T(2e-3), T(2.0), T(0.0), PlasticForm::chapter};
     ContactState<T> state;
-    T force(0.0);
     for (int i = 1; i <= 50; ++i) {
       ContactGeometry<T> g;
       g.overlap = T(1.5e-3 * i / 50);
       g.reduced_radius = T(1.0);
-      force = law.repulsion(g, state);
+      law.repulsion(g, state);
     }
     // Unload a little, so the force depends on k(delta_p), hence on the root.
     ContactGeometry<T> g;

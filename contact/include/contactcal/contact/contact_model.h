@@ -116,9 +116,9 @@ ContactForces<T> ContactModel<T>::evaluate(const ContactGeometry<T>& g,
   // Eq. 11a-b act on f^n + f_a; a dashpot pulling the surfaces together does not load them.
   out.normal_load = max_of(non_adhesive, T(0.0));
 
-  s.sliding_spring = rotate_into_tangent_plane(s.sliding_spring, g.normal);
-  s.rolling_spring = rotate_into_tangent_plane(s.rolling_spring, g.normal);
-  s.torsion_spring = rotate_onto_normal(s.torsion_spring, g.normal);
+  if (sliding.index() != 0) s.sliding_spring = rotate_into_tangent_plane(s.sliding_spring, g.normal);
+  if (rolling.index() != 0) s.rolling_spring = rotate_into_tangent_plane(s.rolling_spring, g.normal);
+  if (torsion.index() != 0) s.torsion_spring = rotate_onto_normal(s.torsion_spring, g.normal);
   out.sliding_force = std::visit(
       [&](const auto& m) { return m.force(g, k.sliding_velocity, out.normal_load, dt, s); },
       sliding);

@@ -41,12 +41,15 @@ ContactKinematics<T> contact_kinematics(const ContactGeometry<T>& g, const Vec3<
 // length unchanged (Luding 2008, Granular Matter 10:235, Sec. 2.3).
 template <class T>
 Vec3<T> rotate_into_tangent_plane(const Vec3<T>& spring, const Vec3<T>& normal) {
-  const T length = safe_norm(spring);
-  Vec3<T> projected = spring - spring.dot(normal) * normal;
-  const T projected_length = safe_norm(projected);
+  using std::sqrt;
+  const T along = spring.dot(normal);
+  if (!(value_of(along) != 0.0)) return spring;  // already tangential (or zero)
+  const T length_squared = spring.squaredNorm();
+  Vec3<T> projected = spring - along * normal;
+  const T projected_squared = projected.squaredNorm();
   // A spring (nearly) along the normal has no tangential part left to rotate.
-  if (projected_length > 1e-10 * length) projected *= length / projected_length;
-  return projected;
+  if (!(value_of(projected_squared) > 1e-20 * value_of(length_squared))) return projected;
+  return projected * sqrt(length_squared / projected_squared);
 }
 
 // Keeps a torsion spring parallel to the current normal, with its signed length unchanged.

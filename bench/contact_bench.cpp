@@ -1,0 +1,68 @@
+// Benchmarks of issue 2: one full contact evaluation (luding_plastic + adhesion + sliding + rolling
+// + torsion) and a 10^5-step two-body replay. Targets: < 50 ns per evaluation, < 20 ms per replay.
+#include <benchmark/benchmark.h>
+
+#include "contactcal/experiments/integrator.h"
+
+namespace contactcal {
+namespace {
+
+using V = Vec3<double>;
+
+ContactModel<double> full_model() {
+  ContactModel<double> m;
+  m.normal = LudingPlasticNormal<double>{1e3, 1e4, 1e-7, 1.0, 1e-6, PlasticForm::chapter};
+  m.adhesion = LinearReversibleAdhesion<double>{3e-6, 1e3};
+  m.sliding = LinearSliding<double>{2219.0, 1e-6, 0.23};
+  m.rolling = LinearRolling<double>{500.0, 1e-7, 7.9e-4, LengthScale::radius};
+  m.torsion = LinearTorsion<double>{500.0, 1e-7, 5.6e-3, LengthScale::contact_radius};
+  m.resolve(Material{}, Material{});
+  return m;
+}
+
+// Geometry, kinematics and all five slots of one sphere-sphere contact, history advanced.
+void BM_FullContactEvaluation(benchmark::State& state) {
+  const auto model = full_model();
+  ContactState<double> history;
+  V ri(0.1e-6, 0.2e-6, 16.99e-6), rj(0, 0, 0);
+  const V vi(1e-3, -2e-3, -1e-3), wi(10, -20, 30), vj = V::Zero(), wj(-5, 2, 1);
+  double sink = 0;
+  for (auto _ : state) {
+    const auto g = sphere_sphere_geometry<double>(ri, 8.5e-6, 1e-11, rj, 8.5e-6, 1e-11);
+    const auto k = contact_kinematics<double>(g, vi, wi, vj, wj);
+    const auto f = model.evaluate(g, k, history, 1e-9);
+    sink += f.force_on_i.x();
+    ri.x() += 1e-15;  // keep the compiler from hoisting the evaluation
+    benchmark::DoNotOptimize(sink);
+  }
+}
+BENCHMARK(BM_FullContactEvaluation);
+
+// 10^5 velocity-Verlet steps of a sphere held on a wall by a load-controlled flat indenter and
+// sheared sideways: two contacts with the full model per step.
+void BM_Replay100kSteps(benchmark::State& state) {
+  Particle p;
+  p.radius = 8.5e-6;
+  p.density = 2230;
+  const auto model = full_model();
+  for (auto _ : state) {
+    TwoBodySystem<double> system;
+    const auto ball = system.add_sphere(Sphere<double>::from(p, V(0, 0, p.radius)));
+    const auto floor = system.add_plane(Plane<double>::fixed(V::Zero(), V::UnitZ()));
+    Plane<double> top = Plane<double>::fixed(V(0, 0, 2 * p.radius), -V::UnitZ());
+    top.load = [](double) { return 100e-6; };
+    top.servo_mass = p.mass();
+    top.servo_damping = 1e-5;
+    top.prescribed_velocity = [](double) { return Vec3<double>(1e-6, 0, 0); };
+    const auto indenter = system.add_plane(top);
+    system.add_contact(ball, floor, true, model);
+    system.add_contact(ball, indenter, true, model);
+    system.set_time_step(system.collision_time(0.0) / 50);
+    for (int step = 0; step < 100000; ++step) system.step();
+    benchmark::DoNotOptimize(system.spheres()[0].position);
+  }
+}
+BENCHMARK(BM_Replay100kSteps)->Unit(benchmark::kMillisecond);
+
+}  // namespace
+}  // namespace contactcal

@@ -25,10 +25,12 @@ Vec3<T> spring_dashpot_with_yield(const T& stiffness, const T& damping, const T&
                                   bool& yielded) {
   spring += velocity * dt;
   Vec3<T> force = -stiffness * spring - damping * velocity;
-  const T magnitude = safe_norm(force);
-  yielded = magnitude > limit;
+  // Compare squares first: the square root is only needed when the contact yields.
+  const T magnitude_squared = force.squaredNorm();
+  yielded = magnitude_squared > limit * limit;
   if (yielded) {
-    force *= limit / magnitude;
+    using std::sqrt;
+    force *= limit / sqrt(magnitude_squared);
     if (stiffness > 0.0)
       spring = -(force + damping * velocity) / stiffness;
     else

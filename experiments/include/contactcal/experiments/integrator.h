@@ -4,7 +4,7 @@
 //   TwoBodySystem<double> system;
 //   std::size_t ball = system.add_sphere(Sphere<double>::from(particle, position, velocity));
 //   std::size_t floor = system.add_plane(Plane<double>::fixed(origin, up));
-//   system.add_contact(ball, floor, parameters.particle_wall());
+//   system.add_contact(ball, floor, /*with_plane=*/true, parameters.particle_wall());
 //   system.set_time_step(system.collision_time_step(impact_speed));
 //   while (...) system.step();
 //

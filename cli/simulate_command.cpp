@@ -62,8 +62,8 @@ void print_results(const Curve& curve, const std::string& output) {
   std::ostream& out = output.empty() ? std::cerr : std::cout;
   out << curve.protocol << " results:\n";
   for (const auto& q : curve.results)
-    out << "  " << std::left << std::setw(28) << q.name << std::setprecision(6) << q.value << " "
-        << q.unit << "\n";
+    out << "  " << std::left << std::setw(28) << q.name << std::setprecision(6) << q.value
+        << (q.unit == "1" ? " (dimensionless)" : " " + q.unit) << "\n";
   if (!output.empty()) out << "wrote " << curve.rows() << " rows to " << output << "\n";
 }
 

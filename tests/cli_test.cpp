@@ -59,6 +59,8 @@ TEST(Cli, BadInputExitsTwoWithOneMessage) {
             "expected > 0\n");
   run = calibrate("simulate impact --params /nonexistent.json");
   EXPECT_EQ(run.code, 2);
+  EXPECT_NE(run.output.find("--params: File does not exist: /nonexistent.json"), std::string::npos)
+      << run.output;
   run = calibrate("simulate nonsense");
   EXPECT_EQ(run.code, 2);
 }

@@ -69,6 +69,9 @@ TEST(Integrator, TwoFreeSpheresConserveMomentum) {
     touched = touched || system.contacts()[0].geometry.overlap > 0;
   }
   ASSERT_TRUE(touched);
+  // Linear momentum: each step adds +F and -F, so only round-off (1e-12). Angular momentum: the
+  // orbital part r x m v is updated with positions at t and forces at t + dt; velocity Verlet keeps
+  // it to round-off times the ~1e3 steps of the run, hence 1e-10.
   EXPECT_LT((momentum() - p0).norm(), 1e-12 * p0.norm());
   EXPECT_LT((angular() - l0).norm(), 1e-10 * l0.norm());
 }
@@ -106,6 +109,7 @@ TEST(Integrator, LoadControlledIndenterSettlesAtTheRequestedLoad) {
   system.add_contact(ball, indenter, true, m);
   system.collision_time_step(0.0);
   while (system.time() < 2e-4) system.step();
+  // After ~800 collision times the damped oscillation has decayed far below 1e-6 of the load.
   EXPECT_NEAR(system.contacts()[1].last.normal_force, 100e-6, 1e-6 * 100e-6);
   EXPECT_NEAR(system.contacts()[0].last.normal_force, 100e-6, 1e-6 * 100e-6);
 }

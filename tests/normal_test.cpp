@@ -103,8 +103,9 @@ TEST(LudingPlastic, GeneralPsiSolvesTheLargestRootOfEq8) {
     const double p = state.plastic_overlap;
     ASSERT_GT(p, 0.0) << "psi " << psi;
     EXPECT_LT(p, delta_star);
+    // The Newton root is converged to 1e-15 delta_*; 1e-9 relative leaves room for the psi powers.
     EXPECT_NEAR(law.unloading_stiffness(p) * (0.02 - p), k1 * 0.02, 1e-9 * k1 * 0.02);
-    EXPECT_NEAR(f.back(), k1 * 0.02, 1e-9);
+    EXPECT_NEAR(f.back(), k1 * 0.02, 1e-9 * k1 * 0.02);
   }
 }
 

@@ -1,5 +1,7 @@
-add_executable(calibrate main.cpp simulate_command.cpp models_command.cpp fit_command.cpp run_command.cpp export_command.cpp)
+add_executable(calibrate main.cpp simulate_command.cpp models_command.cpp fit_command.cpp run_command.cpp export_command.cpp
+               bed_command.cpp)
 target_include_directories(calibrate PRIVATE ${CMAKE_BINARY_DIR}/generated ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(calibrate PRIVATE contactcal_experiments contactcal_data contactcal_fit CLI11::CLI11
+target_link_libraries(calibrate PRIVATE contactcal_experiments contactcal_dem contactcal_data contactcal_fit CLI11::CLI11
                       nlohmann_json::nlohmann_json)
 target_compile_definitions(calibrate PRIVATE CONTACTCAL_DEFAULT_CAMPAIGN="${CMAKE_SOURCE_DIR}/data/sets/campaign.json")
+target_compile_definitions(calibrate PRIVATE CONTACTCAL_BED_PARAMETERS="${CMAKE_SOURCE_DIR}/data/sets/params/polystyrene_sinter.json")

@@ -16,6 +16,7 @@ void add_models_command(CLI::App& app, Action& action);
 void add_fit_command(CLI::App& app, Action& action);
 void add_run_command(CLI::App& app, Action& action);
 void add_export_command(CLI::App& app, Action& action);
+void add_bed_command(CLI::App& app, Action& action);
 
 // Prints `text` to stdout, or writes it atomically to `path` when one is given.
 void emit(const std::string& text, const std::string& path);

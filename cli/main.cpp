@@ -18,6 +18,7 @@ int main(int argc, char** argv) {
   contactcal::cli::add_fit_command(app, action);
   contactcal::cli::add_run_command(app, action);
   contactcal::cli::add_export_command(app, action);
+  contactcal::cli::add_bed_command(app, action);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& error) {

@@ -36,11 +36,12 @@ std::string settings_table(const std::string& prefix) {
   return out.str();
 }
 
-// Splits --set values into protocol settings (protocol.NAME=VALUE, a number with an optional unit
+// Splits --set values into settings (PREFIX.NAME=VALUE, e.g. protocol.NAME=VALUE, a number with an optional unit
 // converted to the setting's SI unit, or a choice) and parameter-file overrides.
 template <class Config>
 NamedValues protocol_settings(const std::vector<std::string>& sets,
-                              std::vector<std::string>& parameter_overrides) {
+                              std::vector<std::string>& parameter_overrides,
+                              const std::string& prefix = "protocol.") {
   std::map<std::string, std::string> units;
   Config defaults;
   Config::visit(defaults, [&](const auto& info, const auto&) {
@@ -50,14 +51,14 @@ NamedValues protocol_settings(const std::vector<std::string>& sets,
   NamedValues values;
   values.source = "--set";
   for (const auto& assignment : sets) {
-    if (assignment.rfind("protocol.", 0) != 0) {
+    if (assignment.rfind(prefix, 0) != 0) {
       parameter_overrides.push_back(assignment);
       continue;
     }
     const auto equals = assignment.find('=');
     if (equals == std::string::npos)
-      throw InputError("--set " + assignment + ": expected protocol.NAME=VALUE");
-    const std::string name = assignment.substr(9, equals - 9);
+      throw InputError("--set " + assignment + ": expected " + prefix + "NAME=VALUE");
+    const std::string name = assignment.substr(prefix.size(), equals - prefix.size());
     const std::string text = assignment.substr(equals + 1);
     const auto unit = units.find(name);
     if (unit == units.end())

@@ -2,7 +2,7 @@ include(GoogleTest)
 
 function(contactcal_test name)
   add_executable(${name} ${name}.cpp ${ARGN})
-  target_link_libraries(${name} PRIVATE contactcal_experiments contactcal_data contactcal_fit
+  target_link_libraries(${name} PRIVATE contactcal_experiments contactcal_data contactcal_fit contactcal_dem
                         GTest::gtest_main)
   target_compile_definitions(${name} PRIVATE
     CONTACTCAL_SOURCE_DIR="${CMAKE_SOURCE_DIR}"
@@ -36,3 +36,4 @@ contactcal_test(table_test)
 contactcal_test(fit_test)
 contactcal_test(export_test)
 contactcal_test(campaign_test)
+contactcal_test(bed_test)

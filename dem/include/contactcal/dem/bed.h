@@ -1,0 +1,263 @@
+// The bed: a compact many-particle DEM of a particle layer on a base wall, periodic in x and y,
+// with an optional spherical indenter (chapter, "Simulation Setup"). Every contact - particle
+// pair, particle-wall, particle-indenter - is evaluated by ContactModel::evaluate of contact/, the
+// same code the two-body integrator and the fits call.
+//
+//   Bed bed(parameters, config);     // empty bed, models resolved, time step from t_c
+//   bed.insert_random(rng_seed);     // random non-overlapping particles
+//   while (...) bed.step();          // velocity Verlet with rotations
+//
+// Design: particles are a struct of arrays. Pairs come from a cell list into a Verlet list (skin)
+// sorted by (i, j); a rebuild merges the old sorted list into the new one, so the history of a
+// pair survives rebuilds. Forces are computed per pair (in parallel), then gathered per particle
+// in the fixed pair order, so a run gives the same numbers for any thread count.
+#pragma once
+
+#include <array>
+#include <cstdint>
+#include <string_view>
+#include <vector>
+
+#include "contactcal/contact/contact_model.h"
+#include "contactcal/contact/parameter_set.h"
+
+namespace contactcal::dem {
+
+// Settings of a bed run (`calibrate bed --set bed.NAME=VALUE`), SI units.
+struct BedConfig {
+  using Scalar = double;
+  static constexpr std::string_view model_name = "bed";
+  double particles = 2178;          // [1]
+  double reference_box = 60e-6;     // [m] box side for 2178 particles (the chapter's)
+  double min_radius = 1.35e-6;      // [m]
+  double max_radius = 1.65e-6;      // [m]
+  double mass_scale = 1e11;         // [1] inertia scaling; gravity scaled by its inverse
+  double steps_per_collision = 50;  // [1] dt = t_c / this
+  double gravity = 9.81;            // [m/s^2] physical; the bed applies gravity / mass_scale
+  // deposit
+  double deposit_acceleration = 1e-4;  // [m/s^2] settling acceleration of the deposit stage
+  double background_damping = 20;      // [1/s] drag of the deposit stage only
+  double settle_speed = 5e-8;          // [m/s] rms speed below which the layer is settled
+  double deposit_time_limit = 30;      // [s]
+  // sinter
+  double sinter_temperature = 383.15;  // [K]
+  double sinter_time = 180;            // [s]
+  // cool
+  double end_temperature = 293.15;  // [K]
+  double cool_time = 1;             // [s]
+  // indent
+  double indenter_radius = 63.5e-6;  // [m] the chapter's ruby sphere, d = 127 um
+  double indent_speed = 2e-6;        // [m/s]
+  double indent_depth = 3e-6;        // [m]
+  // output
+  double output_interval = 0.05;  // [s] between time-series rows
+  double vtk_interval = 0;        // [s] between VTK snapshots; 0: one at the end of each stage
+  double seed = 1;                // [1] random insertion
+  double threads = 0;             // [1] OpenMP threads; 0: all
+
+  template <class Self, class V>
+  static void visit(Self& self, V&& visitor) {
+    visitor(ParameterInfo{"particles", "1", "number of particles", 2178, kPositive}, self.particles);
+    visitor(ParameterInfo{"reference_box", "m",
+                          "box side for 2178 particles; other counts scale it by sqrt(N/2178), "
+                          "keeping the thickness",
+                          60e-6, kPositive},
+            self.reference_box);
+    visitor(ParameterInfo{"min_radius", "m", "smallest particle radius (uniform distribution)",
+                          1.35e-6, kPositive},
+            self.min_radius);
+    visitor(ParameterInfo{"max_radius", "m", "largest particle radius", 1.65e-6, kPositive},
+            self.max_radius);
+    visitor(ParameterInfo{"mass_scale", "1",
+                          "factor on the particle masses (inertia only: gravity is divided by it, "
+                          "so weights stay physical)",
+                          1e11, kPositive},
+            self.mass_scale);
+    visitor(ParameterInfo{"steps_per_collision", "1", "time step = collision time / this", 50,
+                          kPositive},
+            self.steps_per_collision);
+    visitor(ParameterInfo{"gravity", "m/s^2", "gravitational acceleration (applied as "
+                                              "gravity / mass_scale)",
+                          9.81, kNonNegative},
+            self.gravity);
+    visitor(ParameterInfo{"deposit_acceleration", "m/s^2",
+                          "settling acceleration of the deposit stage (adhesion off)", 1e-4,
+                          kPositive},
+            self.deposit_acceleration);
+    visitor(ParameterInfo{"background_damping", "1/s", "drag rate of the deposit stage only", 20,
+                          kNonNegative},
+            self.background_damping);
+    visitor(ParameterInfo{"settle_speed", "m/s",
+                          "the deposit ends when sqrt(2 E_kin / M), translation and rotation, falls below this", 5e-8,
+                          kPositive},
+            self.settle_speed);
+    visitor(ParameterInfo{"deposit_time_limit", "s", "longest deposit stage", 30, kPositive},
+            self.deposit_time_limit);
+    visitor(ParameterInfo{"sinter_temperature", "K", "temperature of the sinter stage", 383.15,
+                          kPositive},
+            self.sinter_temperature);
+    visitor(ParameterInfo{"sinter_time", "s", "duration of the sinter stage", 180, kNonNegative},
+            self.sinter_time);
+    visitor(ParameterInfo{"end_temperature", "K", "temperature at the end of the cool stage",
+                          293.15, kPositive},
+            self.end_temperature);
+    visitor(ParameterInfo{"cool_time", "s", "duration of the cool stage (sinter off)", 1,
+                          kNonNegative},
+            self.cool_time);
+    visitor(ParameterInfo{"indenter_radius", "m", "radius of the spherical indenter", 63.5e-6,
+                          kPositive},
+            self.indenter_radius);
+    visitor(ParameterInfo{"indent_speed", "m/s", "indenter speed, in and out", 2e-6, kPositive},
+            self.indent_speed);
+    visitor(ParameterInfo{"indent_depth", "m", "depth below first contact at which it turns",
+                          3e-6, kPositive},
+            self.indent_depth);
+    visitor(ParameterInfo{"output_interval", "s", "simulated time between time-series rows",
+                          0.05, kPositive},
+            self.output_interval);
+    visitor(ParameterInfo{"vtk_interval", "s",
+                          "simulated time between VTK snapshots (0: one at the end of each stage)",
+                          0, kNonNegative},
+            self.vtk_interval);
+    visitor(ParameterInfo{"seed", "1", "seed of the random insertion", 1, kNonNegative}, self.seed);
+    visitor(ParameterInfo{"threads", "1", "OpenMP threads (0: all cores)", 0, kNonNegative},
+            self.threads);
+  }
+
+  std::size_t particle_count() const { return static_cast<std::size_t>(particles); }
+  // Box side [m]: the reference box scaled at the same thickness.
+  double box_side() const;
+  void check() const;  // throws InputError naming the setting
+};
+
+enum class Stage : std::uint8_t { deposit, sinter, cool, indent };
+inline constexpr std::array<std::string_view, 4> kStageNames{"deposit", "sinter", "cool", "indent"};
+
+// Which parts of the contact law act in a stage: the deposit packs without adhesion (the layer
+// must pack densely, as the chapter's ~0.57 solid fraction at 5 diameters needs); only the sinter
+// stage moves the plastic overlap by Eq. 13.
+struct StagePhysics {
+  bool adhesion = true;
+  bool sinter = false;
+  double gravity = 0.0;             // [m/s^2] acceleration along -z
+  double background_damping = 0.0;  // [1/s]
+  double temperature = 293.15;      // [K]
+};
+
+// Particles as a struct of arrays (SI units; masses already scaled).
+struct Particles {
+  std::vector<Vec3<double>> position, velocity, spin, force, torque;
+  // Scratch of the step: end-of-step predictions (for dashpots) and half-step values (springs).
+  std::vector<Vec3<double>> predicted_velocity, predicted_spin;
+  std::vector<double> radius, mass, inverse_mass, inverse_inertia;
+  std::size_t size() const { return radius.size(); }
+  void add(const Vec3<double>& centre, double r, double m);
+};
+
+// The pair list: sorted by (i, j); j's image is at position[j] + offset.
+struct PairList {
+  std::vector<std::uint32_t> i, j;
+  std::vector<Vec3<double>> offset;
+  std::vector<ContactState<double>> state;
+  std::vector<Vec3<double>> force_on_i, torque_on_i, torque_on_j;  // of the last evaluation
+  // Per particle, the pairs it belongs to in pair order: entry = 2 * pair + (1 if it is j).
+  std::vector<std::uint32_t> first_entry, entries;
+  std::size_t size() const { return i.size(); }
+};
+
+// A particle's contact with a rigid body (base wall, indenter): one history per particle.
+struct BodyContacts {
+  std::vector<ContactState<double>> state;
+  std::vector<Vec3<double>> force, torque;  // on the particle, last evaluation
+};
+
+class Bed {
+ public:
+  Bed(const ParameterSet& parameters, const BedConfig& config);
+
+  // Random, non-overlapping insertion of config.particles particles with uniform radii, at a
+  // solid fraction of about 0.2 above the base wall; zero velocities.
+  void insert_random();
+  // Adds one particle (tests, tiling); its mass is scaled by mass_scale.
+  void add_particle(const Vec3<double>& centre, double radius);
+
+  void set_physics(const StagePhysics& physics);
+  // Only the temperature changes (the cool stage's ramp): forces stay valid.
+  void set_temperature(double temperature) { physics_.temperature = temperature; }
+  const StagePhysics& physics() const { return physics_; }
+  void set_walls(bool base_wall) { base_wall_ = base_wall; }
+
+  // The indenter: a rigid sphere under displacement control (centre, velocity).
+  void set_indenter(double radius, const Vec3<double>& centre);
+  void remove_indenter() { indenter_ = false; }
+  void set_indenter_velocity(const Vec3<double>& velocity) { indenter_velocity_ = velocity; }
+  const Vec3<double>& indenter_centre() const { return indenter_centre_; }
+  // Force of the particles on the indenter [N] (z component: the indentation load, > 0 pushing up).
+  Vec3<double> indenter_force() const;
+
+  void step();
+
+  // Observables.
+  double time() const { return time_; }
+  double time_step() const { return dt_; }
+  double collision_time() const { return collision_time_; }
+  double kinetic_energy() const;           // translational + rotational [J], scaled masses
+  Vec3<double> momentum() const;           // [kg m/s]
+  double largest_overlap_ratio() const;    // max over contacts of overlap / smaller radius [1]
+  struct NeckStatistics {
+    double mean = 0.0, spread = 0.0;   // neck radius x = sqrt(r_bar delta) [m], over pair contacts
+    double plastic_fraction = 0.0;     // mean delta_p / delta_* [1] (0 without a plastic law)
+    double capped_fraction = 0.0;      // share of contacts with delta_p at delta_* [1]
+    std::size_t contacts = 0;
+  };
+  NeckStatistics neck_statistics() const;
+  double coordination_number() const;  // 2 * (pair contacts) / N [1]
+  // Twice the mean centre height [m]: the thickness of a uniform layer.
+  double layer_thickness() const;
+  // Highest point at which a sphere of `radius` centred above (x, y) first touches a particle.
+  double first_touch_height(double x, double y, double radius) const;
+  double box_side() const { return box_; }
+
+  const Particles& particles() const { return particles_; }
+  const PairList& pairs() const { return pairs_; }
+  const ParameterSet& parameters() const { return parameters_; }
+  const BedConfig& config() const { return config_; }
+  std::size_t rebuilds() const { return rebuilds_; }
+  std::size_t steps() const { return steps_; }
+  int threads() const { return threads_; }
+
+  // The whole dynamic state, for restart files (binary, platform-native doubles).
+  void save_state(std::vector<char>& out) const;
+  void load_state(const char*& cursor, const char* end);
+
+ private:
+  void rebuild_pairs();
+  bool pairs_valid() const;
+  void compute_forces(double history_dt);
+  Vec3<double> periodic_offset(const Vec3<double>& from, const Vec3<double>& to) const;
+
+  ParameterSet parameters_;
+  BedConfig config_;
+  ContactModel<double> pair_model_, wall_model_;  // as resolved
+  ContactModel<double> pair_law_, wall_law_;      // with the stage's adhesion/sinter choices
+  StagePhysics physics_;
+  double box_ = 0.0;
+  double dt_ = 0.0, collision_time_ = 0.0, time_ = 0.0;
+  double cutoff_margin_ = 0.0;  // interaction range of the pair law [m]
+  double skin_ = 0.0;
+  bool base_wall_ = true;
+  bool forces_ready_ = false;
+  int threads_ = 1;
+  std::size_t rebuilds_ = 0, steps_ = 0;
+
+  Particles particles_;
+  PairList pairs_;
+  std::vector<Vec3<double>> built_at_;  // positions at the last rebuild
+  BodyContacts wall_, indenter_contacts_;
+  bool indenter_ = false;
+  double indenter_radius_ = 0.0;
+  Vec3<double> indenter_centre_ = Vec3<double>::Zero();
+  Vec3<double> indenter_velocity_ = Vec3<double>::Zero();
+};
+
+}  // namespace contactcal::dem

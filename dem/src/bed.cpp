@@ -1,0 +1,600 @@
+#include "contactcal/dem/bed.h"
+
+#include <algorithm>
+#include <cmath>
+#include <cstring>
+#include <numbers>
+#include <random>
+#include <string>
+
+#include <omp.h>
+
+#include "contactcal/contact/error.h"
+#include "binary_io.h"
+
+namespace contactcal::dem {
+
+namespace {
+constexpr std::size_t kReferenceParticles = 2178;  // the chapter's bed
+
+double sphere_volume(double r) { return 4.0 / 3.0 * std::numbers::pi * r * r * r; }
+}  // namespace
+
+double BedConfig::box_side() const {
+  // Same thickness: the area grows with N, the side with sqrt(N).
+  return reference_box * std::sqrt(particles / static_cast<double>(kReferenceParticles));
+}
+
+void BedConfig::check() const {
+  if (!(particles >= 1.0) || particles != std::floor(particles) || particles > 4.0e9)
+    throw InputError("bed.particles: expected a whole number >= 1, got " + std::to_string(particles));
+  if (!(min_radius > 0.0) || !(max_radius >= min_radius))
+    throw InputError("bed.min_radius, bed.max_radius: expected 0 < min_radius <= max_radius");
+  if (threads != std::floor(threads) || threads < 0.0 || threads > 1024.0)
+    throw InputError("bed.threads: expected a whole number >= 0");
+  if (seed != std::floor(seed)) throw InputError("bed.seed: expected a whole number");
+}
+
+void Particles::add(const Vec3<double>& centre, double r, double m) {
+  const Vec3<double> zero = Vec3<double>::Zero();
+  position.push_back(centre);
+  for (auto* v : {&velocity, &spin, &force, &torque, &predicted_velocity, &predicted_spin})
+    v->push_back(zero);
+  radius.push_back(r);
+  mass.push_back(m);
+  inverse_mass.push_back(1.0 / m);
+  // Solid sphere: I = (2/5) m r^2
+  inverse_inertia.push_back(1.0 / (0.4 * m * r * r));
+}
+
+Bed::Bed(const ParameterSet& parameters, const BedConfig& config)
+    : parameters_(parameters), config_(config) {
+  config_.check();
+  parameters_.check();
+  pair_model_ = parameters_.particle_particle();
+  wall_model_ = parameters_.particle_wall();
+  box_ = config_.box_side();
+  threads_ = config_.threads > 0.0 ? static_cast<int>(config_.threads) : omp_get_max_threads();
+  // The time step from the collision time of the mean pair (the shortest of pair and wall).
+  const double r = 0.5 * (config_.min_radius + config_.max_radius);
+  const double m = config_.mass_scale * parameters_.particle.density * sphere_volume(r);
+  const double typical_speed = config_.deposit_acceleration / std::max(config_.background_damping, 1.0);
+  collision_time_ = std::min(pair_model_.collision_time(0.5 * m, 0.5 * r, typical_speed),
+                             wall_model_.collision_time(m, r, typical_speed));
+  if (!std::isfinite(collision_time_) || !(collision_time_ > 0.0))
+    throw InputError("the bed's contact has no finite collision time (overdamped normal law?)");
+  dt_ = collision_time_ / config_.steps_per_collision;
+  cutoff_margin_ = std::max(pair_model_.interaction_range(), 0.0);
+  skin_ = 0.1 * config_.min_radius;
+  wall_.state.clear();
+  set_physics(StagePhysics{});
+}
+
+void Bed::set_physics(const StagePhysics& physics) {
+  physics_ = physics;
+  pair_law_ = pair_model_;
+  wall_law_ = wall_model_;
+  if (!physics.adhesion) {
+    pair_law_.adhesion = NoAdhesion<double>{};
+    wall_law_.adhesion = NoAdhesion<double>{};
+  }
+  if (!physics.sinter) {
+    pair_law_.sinter = NoSinter<double>{};
+    wall_law_.sinter = NoSinter<double>{};
+  }
+  forces_ready_ = false;  // the law changed: forces at the current positions are recomputed
+}
+
+void Bed::add_particle(const Vec3<double>& centre, double radius) {
+  const double m = config_.mass_scale * parameters_.particle.density * sphere_volume(radius);
+  particles_.add(centre, radius, m);
+  for (BodyContacts* body : {&wall_, &indenter_contacts_}) {
+    body->state.emplace_back();
+    body->force.push_back(Vec3<double>::Zero());
+    body->torque.push_back(Vec3<double>::Zero());
+  }
+  built_at_.clear();  // forces a rebuild
+  forces_ready_ = false;
+}
+
+void Bed::insert_random() {
+  const std::size_t n = config_.particle_count();
+  std::mt19937_64 rng(static_cast<std::uint64_t>(config_.seed));
+  std::uniform_real_distribution<double> unit(0.0, 1.0);
+  const double r_min = config_.min_radius, r_max = config_.max_radius;
+  // <r^3> of a uniform radius distribution
+  const double mean_cube = (std::pow(r_max, 4) - std::pow(r_min, 4)) /
+                           (4.0 * std::max(r_max - r_min, 1e-300 * r_max));
+  const double mean_volume =
+      r_max > r_min ? 4.0 / 3.0 * std::numbers::pi * mean_cube : sphere_volume(r_max);
+  const double height = r_max + static_cast<double>(n) * mean_volume / (0.2 * box_ * box_);
+  // A grid of cells 2 r_max wide: an overlapping particle lies in a neighbouring cell.
+  const double cell = 2.0 * r_max;
+  const int nx = std::max(1, static_cast<int>(box_ / cell));
+  const int nz = std::max(1, static_cast<int>(height / cell) + 1);
+  const double wx = box_ / nx;
+  std::vector<std::vector<std::uint32_t>> grid(static_cast<std::size_t>(nx * nx * nz));
+  auto cell_index = [&](int cx, int cy, int cz) {
+    return static_cast<std::size_t>((cz * nx + cy) * nx + cx);
+  };
+  const std::size_t first = particles_.size();
+  for (std::size_t p = 0; p < n; ++p) {
+    const double r = r_min + (r_max - r_min) * unit(rng);
+    bool placed = false;
+    for (int attempt = 0; attempt < 10000 && !placed; ++attempt) {
+      const Vec3<double> c(box_ * unit(rng), box_ * unit(rng), r + (height - r) * unit(rng));
+      const int cx = std::min(nx - 1, static_cast<int>(c.x() / wx));
+      const int cy = std::min(nx - 1, static_cast<int>(c.y() / wx));
+      const int cz = std::min(nz - 1, static_cast<int>(c.z() / cell));
+      bool free = true;
+      for (int dz = -1; dz <= 1 && free; ++dz) {
+        const int z = cz + dz;
+        if (z < 0 || z >= nz) continue;
+        for (int dy = -1; dy <= 1 && free; ++dy)
+          for (int dx = -1; dx <= 1 && free; ++dx) {
+            const int x = (cx + dx + nx) % nx, y = (cy + dy + nx) % nx;
+            for (std::uint32_t q : grid[cell_index(x, y, z)]) {
+              const Vec3<double> other = particles_.position[q] + periodic_offset(c, particles_.position[q]);
+              const double reach = r + particles_.radius[q];
+              if ((c - other).squaredNorm() < reach * reach) {
+                free = false;
+                break;
+              }
+            }
+          }
+      }
+      if (!free) continue;
+      add_particle(c, r);
+      grid[cell_index(cx, cy, cz)].push_back(static_cast<std::uint32_t>(particles_.size() - 1));
+      placed = true;
+    }
+    if (!placed)
+      throw Error("bed: could not place particle " + std::to_string(p - first + 1) + " of " +
+                  std::to_string(n) + " without overlap");
+  }
+}
+
+void Bed::set_indenter(double radius, const Vec3<double>& centre) {
+  indenter_ = true;
+  indenter_radius_ = radius;
+  indenter_centre_ = centre;
+  for (auto& s : indenter_contacts_.state) s = ContactState<double>{};
+  forces_ready_ = false;
+}
+
+Vec3<double> Bed::indenter_force() const {
+  Vec3<double> total = Vec3<double>::Zero();
+  if (!indenter_) return total;
+  for (const auto& f : indenter_contacts_.force) total -= f;  // fixed order: deterministic
+  return total;
+}
+
+// The shift to add to `to` that brings it to its periodic image nearest `from` (x and y).
+Vec3<double> Bed::periodic_offset(const Vec3<double>& from, const Vec3<double>& to) const {
+  return Vec3<double>(box_ * std::round((from.x() - to.x()) / box_),
+                      box_ * std::round((from.y() - to.y()) / box_), 0.0);
+}
+
+bool Bed::pairs_valid() const {
+  const std::size_t n = particles_.size();
+  if (built_at_.size() != n) return false;
+  // Verlet list: valid while no particle moved more than half the skin.
+  const double limit = 0.25 * skin_ * skin_;
+  for (std::size_t p = 0; p < n; ++p)
+    if ((particles_.position[p] - built_at_[p]).squaredNorm() > limit) return false;
+  return true;
+}
+
+void Bed::rebuild_pairs() {
+  auto& P = particles_;
+  const std::size_t n = P.size();
+  double z_low = kInfinity, z_high = -kInfinity, r_max = 0.0;
+  for (std::size_t p = 0; p < n; ++p) {
+    auto& x = P.position[p];
+    x.x() -= box_ * std::floor(x.x() / box_);
+    x.y() -= box_ * std::floor(x.y() / box_);
+    z_low = std::min(z_low, x.z());
+    z_high = std::max(z_high, x.z());
+    r_max = std::max(r_max, P.radius[p]);
+  }
+  const double reach_margin = cutoff_margin_ + skin_;
+  const double cell = 2.0 * r_max + reach_margin;
+  const int nx = static_cast<int>(box_ / cell);
+  if (nx < 3)
+    throw InputError("bed: the box (" + std::to_string(box_ * 1e6) + " um) is smaller than three "
+                     "neighbour cells of " + std::to_string(cell * 1e6) + " um; use more particles");
+  const double wx = box_ / nx;
+  const int nz = n ? static_cast<int>((z_high - z_low) / cell) + 1 : 1;
+  const std::size_t cells = static_cast<std::size_t>(nx) * nx * nz;
+  // Counting sort of the particles into cells; within a cell they stay in index order.
+  std::vector<std::uint32_t> cell_of(n), cell_start(cells + 1, 0), members(n);
+  for (std::size_t p = 0; p < n; ++p) {
+    const auto& x = P.position[p];
+    const int cx = std::min(nx - 1, static_cast<int>(x.x() / wx));
+    const int cy = std::min(nx - 1, static_cast<int>(x.y() / wx));
+    const int cz = std::min(nz - 1, static_cast<int>((x.z() - z_low) / cell));
+    cell_of[p] = static_cast<std::uint32_t>((cz * nx + cy) * nx + cx);
+    ++cell_start[cell_of[p] + 1];
+  }
+  for (std::size_t c = 0; c < cells; ++c) cell_start[c + 1] += cell_start[c];
+  {
+    std::vector<std::uint32_t> fill(cell_start.begin(), cell_start.end() - 1);
+    for (std::size_t p = 0; p < n; ++p) members[fill[cell_of[p]]++] = static_cast<std::uint32_t>(p);
+  }
+  PairList next;
+  std::vector<std::uint32_t> candidates;
+  for (std::size_t i = 0; i < n; ++i) {
+    const int c = static_cast<int>(cell_of[i]);
+    const int cx = c % nx, cy = (c / nx) % nx, cz = c / (nx * nx);
+    candidates.clear();
+    for (int dz = -1; dz <= 1; ++dz) {
+      const int z = cz + dz;
+      if (z < 0 || z >= nz) continue;
+      for (int dy = -1; dy <= 1; ++dy)
+        for (int dx = -1; dx <= 1; ++dx) {
+          const std::size_t neighbour =
+              static_cast<std::size_t>((z * nx + (cy + dy + nx) % nx) * nx + (cx + dx + nx) % nx);
+          for (std::uint32_t m = cell_start[neighbour]; m < cell_start[neighbour + 1]; ++m) {
+            const std::uint32_t j = members[m];
+            if (j <= i) continue;
+            const Vec3<double> image = P.position[j] + periodic_offset(P.position[i], P.position[j]);
+            const double reach = P.radius[i] + P.radius[j] + reach_margin;
+            if ((P.position[i] - image).squaredNorm() < reach * reach) candidates.push_back(j);
+          }
+        }
+    }
+    std::sort(candidates.begin(), candidates.end());
+    for (std::uint32_t j : candidates) {
+      next.i.push_back(static_cast<std::uint32_t>(i));
+      next.j.push_back(j);
+      next.offset.push_back(periodic_offset(P.position[i], P.position[j]));
+    }
+  }
+  // Carry the histories over: both lists are sorted by (i, j).
+  const std::size_t count = next.size();
+  next.state.resize(count);
+  for (std::size_t a = 0, b = 0; a < count && b < pairs_.size();) {
+    const auto key_new = (std::uint64_t{next.i[a]} << 32) | next.j[a];
+    const auto key_old = (std::uint64_t{pairs_.i[b]} << 32) | pairs_.j[b];
+    if (key_new == key_old) {
+      next.state[a++] = pairs_.state[b++];
+    } else if (key_new < key_old) {
+      ++a;
+    } else {
+      ++b;
+    }
+  }
+  next.force_on_i.assign(count, Vec3<double>::Zero());
+  next.torque_on_i.assign(count, Vec3<double>::Zero());
+  next.torque_on_j.assign(count, Vec3<double>::Zero());
+  // Per-particle entries in pair order, for the deterministic gather.
+  next.first_entry.assign(n + 1, 0);
+  for (std::size_t k = 0; k < count; ++k) {
+    ++next.first_entry[next.i[k] + 1];
+    ++next.first_entry[next.j[k] + 1];
+  }
+  for (std::size_t p = 0; p < n; ++p) next.first_entry[p + 1] += next.first_entry[p];
+  next.entries.resize(2 * count);
+  {
+    std::vector<std::uint32_t> fill(next.first_entry.begin(), next.first_entry.end() - 1);
+    for (std::size_t k = 0; k < count; ++k) {
+      next.entries[fill[next.i[k]]++] = static_cast<std::uint32_t>(2 * k);
+      next.entries[fill[next.j[k]]++] = static_cast<std::uint32_t>(2 * k + 1);
+    }
+  }
+  pairs_ = std::move(next);
+  built_at_ = P.position;
+  ++rebuilds_;
+}
+
+void Bed::compute_forces(double history_dt) {
+  if (!pairs_valid()) rebuild_pairs();
+  auto& P = particles_;
+  const std::size_t n = P.size();
+  const double temperature = physics_.temperature;
+  const double pair_range = pair_law_.interaction_range();
+  const double wall_range = wall_law_.interaction_range();
+  const std::size_t pair_count = pairs_.size();
+  const Vec3<double> zero = Vec3<double>::Zero();
+
+#pragma omp parallel num_threads(threads_)
+  {
+#pragma omp for schedule(static)
+    for (std::size_t k = 0; k < pair_count; ++k) {
+      const std::uint32_t i = pairs_.i[k], j = pairs_.j[k];
+      ContactState<double>& state = pairs_.state[k];
+      const Vec3<double> image = P.position[j] + pairs_.offset[k];
+      const double reach = P.radius[i] + P.radius[j] + pair_range;
+      if (!state.in_contact && (P.position[i] - image).squaredNorm() >= reach * reach) {
+        pairs_.force_on_i[k] = pairs_.torque_on_i[k] = pairs_.torque_on_j[k] = zero;
+        continue;
+      }
+      const auto g = sphere_sphere_geometry(P.position[i], P.radius[i], P.mass[i], image,
+                                            P.radius[j], P.mass[j]);
+      // Dashpots see the predicted end-of-step velocities, springs the half-step ones (as the
+      // two-body integrator).
+      const auto kinematics = contact_kinematics(g, P.predicted_velocity[i], P.predicted_spin[i],
+                                                 P.predicted_velocity[j], P.predicted_spin[j]);
+      const auto moved = contact_kinematics(g, P.velocity[i], P.spin[i], P.velocity[j], P.spin[j]);
+      const auto f = pair_law_.evaluate(g, kinematics, state, history_dt, temperature, &moved);
+      pairs_.force_on_i[k] = f.force_on_i;
+      pairs_.torque_on_i[k] = f.torque_on_i;
+      pairs_.torque_on_j[k] = f.torque_on_j;
+    }
+
+    // Base wall z = 0 and the indenter: one history per particle.
+#pragma omp for schedule(static)
+    for (std::size_t p = 0; p < n; ++p) {
+      auto& state = wall_.state[p];
+      if (base_wall_ && (state.in_contact || P.radius[p] - P.position[p].z() > -wall_range)) {
+        const auto g = sphere_wall_geometry(P.position[p], P.radius[p], P.mass[p], zero,
+                                            Vec3<double>::UnitZ().eval());
+        const auto kinematics =
+            contact_kinematics(g, P.predicted_velocity[p], P.predicted_spin[p], zero, zero);
+        const auto moved = contact_kinematics(g, P.velocity[p], P.spin[p], zero, zero);
+        const auto f = wall_law_.evaluate(g, kinematics, state, history_dt, temperature, &moved);
+        wall_.force[p] = f.force_on_i;
+        wall_.torque[p] = f.torque_on_i;
+      } else {
+        wall_.force[p] = wall_.torque[p] = zero;
+      }
+      auto& touch = indenter_contacts_.state[p];
+      indenter_contacts_.force[p] = indenter_contacts_.torque[p] = zero;
+      if (!indenter_) continue;
+      const Vec3<double> image =
+          P.position[p] + periodic_offset(indenter_centre_, P.position[p]);
+      const double reach = P.radius[p] + indenter_radius_ + wall_range;
+      if (!touch.in_contact && (image - indenter_centre_).squaredNorm() >= reach * reach) continue;
+      auto g = sphere_sphere_geometry(image, P.radius[p], P.mass[p], indenter_centre_,
+                                      indenter_radius_, P.mass[p]);
+      g.effective_mass = P.mass[p];  // the indenter is rigid and of infinite mass
+      const auto kinematics = contact_kinematics(g, P.predicted_velocity[p], P.predicted_spin[p],
+                                                 indenter_velocity_, zero);
+      const auto moved = contact_kinematics(g, P.velocity[p], P.spin[p], indenter_velocity_, zero);
+      const auto f = wall_law_.evaluate(g, kinematics, touch, history_dt, temperature, &moved);
+      indenter_contacts_.force[p] = f.force_on_i;
+      indenter_contacts_.torque[p] = f.torque_on_i;
+    }
+
+    // Gather in pair order: the sums do not depend on the thread count.
+    const Vec3<double> gravity(0.0, 0.0, -physics_.gravity);
+    const double drag = physics_.background_damping;
+#pragma omp for schedule(static)
+    for (std::size_t p = 0; p < n; ++p) {
+      Vec3<double> force = P.mass[p] * gravity + wall_.force[p] + indenter_contacts_.force[p];
+      Vec3<double> torque = wall_.torque[p] + indenter_contacts_.torque[p];
+      if (drag > 0.0) {
+        force -= (drag * P.mass[p]) * P.predicted_velocity[p];
+        torque -= (drag / P.inverse_inertia[p]) * P.predicted_spin[p];
+      }
+      for (std::uint32_t e = pairs_.first_entry[p]; e < pairs_.first_entry[p + 1]; ++e) {
+        const std::uint32_t entry = pairs_.entries[e], k = entry >> 1;
+        if (entry & 1u) {
+          force -= pairs_.force_on_i[k];
+          torque += pairs_.torque_on_j[k];
+        } else {
+          force += pairs_.force_on_i[k];
+          torque += pairs_.torque_on_i[k];
+        }
+      }
+      P.force[p] = force;
+      P.torque[p] = torque;
+    }
+  }
+  forces_ready_ = true;
+}
+
+// Velocity Verlet (Allen & Tildesley 1987) with the two-body integrator's treatment of the
+// velocity-dependent forces: dashpots see v(t) + dt/2 a(t) + dt/2 a(t) (the end-of-step predictor),
+// the springs advance by the half-step velocities that moved the particles.
+void Bed::step() {
+  auto& P = particles_;
+  const std::size_t n = P.size();
+  if (!forces_ready_) {
+    P.predicted_velocity = P.velocity;
+    P.predicted_spin = P.spin;
+    compute_forces(0.0);
+  }
+  const double half = 0.5 * dt_;
+#pragma omp parallel for schedule(static) num_threads(threads_)
+  for (std::size_t p = 0; p < n; ++p) {
+    const Vec3<double> dv = (half * P.inverse_mass[p]) * P.force[p];
+    const Vec3<double> dw = (half * P.inverse_inertia[p]) * P.torque[p];
+    P.velocity[p] += dv;
+    P.spin[p] += dw;
+    P.position[p] += dt_ * P.velocity[p];
+    P.predicted_velocity[p] = P.velocity[p] + dv;
+    P.predicted_spin[p] = P.spin[p] + dw;
+  }
+  indenter_centre_ += dt_ * indenter_velocity_;
+  time_ += dt_;
+  ++steps_;
+  compute_forces(dt_);
+  bool finite = true;
+#pragma omp parallel for schedule(static) num_threads(threads_) reduction(&& : finite)
+  for (std::size_t p = 0; p < n; ++p) {
+    P.velocity[p] += (half * P.inverse_mass[p]) * P.force[p];
+    P.spin[p] += (half * P.inverse_inertia[p]) * P.torque[p];
+    finite = finite && std::isfinite(P.velocity[p].squaredNorm());
+  }
+  if (!finite)
+    throw Error("bed became unstable at t = " + std::to_string(time_) +
+                " s: a particle has a non-finite velocity; raise steps_per_collision");
+}
+
+double Bed::kinetic_energy() const {
+  const auto& P = particles_;
+  double energy = 0.0;
+  for (std::size_t p = 0; p < P.size(); ++p)
+    energy += 0.5 * P.mass[p] * P.velocity[p].squaredNorm() +
+              0.5 * P.spin[p].squaredNorm() / P.inverse_inertia[p];
+  return energy;
+}
+
+Vec3<double> Bed::momentum() const {
+  Vec3<double> total = Vec3<double>::Zero();
+  for (std::size_t p = 0; p < particles_.size(); ++p)
+    total += particles_.mass[p] * particles_.velocity[p];
+  return total;
+}
+
+double Bed::largest_overlap_ratio() const {
+  const auto& P = particles_;
+  double largest = 0.0;
+  for (std::size_t k = 0; k < pairs_.size(); ++k) {
+    const std::uint32_t i = pairs_.i[k], j = pairs_.j[k];
+    const double distance = (P.position[i] - P.position[j] - pairs_.offset[k]).norm();
+    largest = std::max(largest, (P.radius[i] + P.radius[j] - distance) /
+                                    std::min(P.radius[i], P.radius[j]));
+  }
+  if (base_wall_)
+    for (std::size_t p = 0; p < P.size(); ++p)
+      largest = std::max(largest, (P.radius[p] - P.position[p].z()) / P.radius[p]);
+  return largest;
+}
+
+Bed::NeckStatistics Bed::neck_statistics() const {
+  const auto& P = particles_;
+  const auto* plastic = std::get_if<LudingPlasticNormal<double>>(&pair_model_.normal);
+  NeckStatistics out;
+  double sum = 0.0, sum_squares = 0.0, plastic_sum = 0.0;
+  std::size_t capped = 0;
+  for (std::size_t k = 0; k < pairs_.size(); ++k) {
+    const std::uint32_t i = pairs_.i[k], j = pairs_.j[k];
+    const double distance = (P.position[i] - P.position[j] - pairs_.offset[k]).norm();
+    const double overlap = P.radius[i] + P.radius[j] - distance;
+    if (!(overlap > 0.0)) continue;
+    // r_bar = 2 r_i r_j / (r_i + r_j); x = sqrt(r_bar delta) (reading notes)
+    const double harmonic = 2.0 * P.radius[i] * P.radius[j] / (P.radius[i] + P.radius[j]);
+    const double neck = std::sqrt(harmonic * overlap);
+    sum += neck;
+    sum_squares += neck * neck;
+    ++out.contacts;
+    if (plastic) {
+      plastic_sum += pairs_.state[k].plastic_overlap / plastic->delta_max;
+      if (pairs_.state[k].plastic_overlap >= plastic->delta_max * (1.0 - 1e-9)) ++capped;
+    }
+  }
+  if (out.contacts == 0) return out;
+  const double count = static_cast<double>(out.contacts);
+  out.mean = sum / count;
+  out.spread = std::sqrt(std::max(0.0, sum_squares / count - out.mean * out.mean));
+  out.plastic_fraction = plastic_sum / count;
+  out.capped_fraction = static_cast<double>(capped) / count;
+  return out;
+}
+
+double Bed::coordination_number() const {
+  if (particles_.size() == 0) return 0.0;
+  const auto& P = particles_;
+  std::size_t contacts = 0;
+  for (std::size_t k = 0; k < pairs_.size(); ++k) {
+    const std::uint32_t i = pairs_.i[k], j = pairs_.j[k];
+    const double reach = P.radius[i] + P.radius[j];
+    if ((P.position[i] - P.position[j] - pairs_.offset[k]).squaredNorm() < reach * reach)
+      ++contacts;
+  }
+  return 2.0 * static_cast<double>(contacts) / static_cast<double>(P.size());
+}
+
+double Bed::layer_thickness() const {
+  if (particles_.size() == 0) return 0.0;
+  double sum = 0.0;
+  for (const auto& x : particles_.position) sum += x.z();
+  return 2.0 * sum / static_cast<double>(particles_.size());
+}
+
+double Bed::first_touch_height(double x, double y, double radius) const {
+  const auto& P = particles_;
+  double highest = 0.0;
+  const Vec3<double> above(x, y, 0.0);
+  for (std::size_t p = 0; p < P.size(); ++p) {
+    const Vec3<double> image = P.position[p] + periodic_offset(above, P.position[p]);
+    const double lateral2 = (image - above).head<2>().squaredNorm();
+    const double reach = radius + P.radius[p];
+    if (lateral2 < reach * reach)
+      highest = std::max(highest, image.z() + std::sqrt(reach * reach - lateral2));
+  }
+  return highest;
+}
+
+// ---- restart state ---------------------------------------------------------------------------
+
+using namespace binary_io;
+
+void Bed::save_state(std::vector<char>& out) const {
+  put(out, time_);
+  put(out, static_cast<std::uint64_t>(steps_));
+  put(out, static_cast<std::uint64_t>(rebuilds_));
+  put(out, physics_);
+  put(out, static_cast<std::uint8_t>(base_wall_ | (indenter_ << 1) | (forces_ready_ << 2)));
+  put(out, indenter_radius_);
+  put(out, indenter_centre_);
+  put(out, indenter_velocity_);
+  const auto& P = particles_;
+  for (const auto* v : {&P.position, &P.velocity, &P.spin, &P.force, &P.torque,
+                        &P.predicted_velocity, &P.predicted_spin})
+    put_vector(out, *v);
+  for (const auto* v : {&P.radius, &P.mass, &P.inverse_mass, &P.inverse_inertia}) put_vector(out, *v);
+  put_vector(out, pairs_.i);
+  put_vector(out, pairs_.j);
+  put_vector(out, pairs_.offset);
+  put_vector(out, pairs_.state);
+  put_vector(out, pairs_.force_on_i);
+  put_vector(out, pairs_.torque_on_i);
+  put_vector(out, pairs_.torque_on_j);
+  put_vector(out, pairs_.first_entry);
+  put_vector(out, pairs_.entries);
+  put_vector(out, built_at_);
+  for (const BodyContacts* body : {&wall_, &indenter_contacts_}) {
+    put_vector(out, body->state);
+    put_vector(out, body->force);
+    put_vector(out, body->torque);
+  }
+}
+
+void Bed::load_state(const char*& cursor, const char* end) {
+  get(cursor, end, time_);
+  std::uint64_t count = 0;
+  get(cursor, end, count);
+  steps_ = count;
+  get(cursor, end, count);
+  rebuilds_ = count;
+  StagePhysics physics;
+  get(cursor, end, physics);
+  set_physics(physics);
+  std::uint8_t flags = 0;
+  get(cursor, end, flags);
+  base_wall_ = flags & 1u;
+  indenter_ = flags & 2u;
+  get(cursor, end, indenter_radius_);
+  get(cursor, end, indenter_centre_);
+  get(cursor, end, indenter_velocity_);
+  auto& P = particles_;
+  for (auto* v : {&P.position, &P.velocity, &P.spin, &P.force, &P.torque, &P.predicted_velocity,
+                  &P.predicted_spin})
+    get_vector(cursor, end, *v);
+  for (auto* v : {&P.radius, &P.mass, &P.inverse_mass, &P.inverse_inertia}) get_vector(cursor, end, *v);
+  get_vector(cursor, end, pairs_.i);
+  get_vector(cursor, end, pairs_.j);
+  get_vector(cursor, end, pairs_.offset);
+  get_vector(cursor, end, pairs_.state);
+  get_vector(cursor, end, pairs_.force_on_i);
+  get_vector(cursor, end, pairs_.torque_on_i);
+  get_vector(cursor, end, pairs_.torque_on_j);
+  get_vector(cursor, end, pairs_.first_entry);
+  get_vector(cursor, end, pairs_.entries);
+  get_vector(cursor, end, built_at_);
+  for (BodyContacts* body : {&wall_, &indenter_contacts_}) {
+    get_vector(cursor, end, body->state);
+    get_vector(cursor, end, body->force);
+    get_vector(cursor, end, body->torque);
+  }
+  const std::size_t n = P.size();
+  if (P.velocity.size() != n || wall_.state.size() != n || indenter_contacts_.state.size() != n ||
+      pairs_.first_entry.size() != (pairs_.size() ? n + 1 : pairs_.first_entry.size()))
+    throw InputError("restart file is inconsistent (array sizes differ)");
+  forces_ready_ = flags & 4u;
+}
+
+}  // namespace contactcal::dem

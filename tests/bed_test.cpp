@@ -1,0 +1,270 @@
+#include <gtest/gtest.h>
+
+#include <atomic>
+#include <chrono>
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <random>
+#include <thread>
+
+#include <unistd.h>
+
+#include "contactcal/data/parameter_file.h"
+#include "contactcal/dem/stages.h"
+#include "contactcal/experiments/sinter.h"
+#include "test_helpers.h"
+
+namespace contactcal::dem {
+namespace {
+
+// The chapter's bed contact (data/sets/params/polystyrene_sinter.json): plastic, adhesive,
+// tau = 666 s unless overridden.
+ParameterSet bed_contact(const std::vector<std::string>& overrides = {}) {
+  return read_parameter_file(std::string(CONTACTCAL_SOURCE_DIR) +
+                                 "/data/sets/params/polystyrene_sinter.json",
+                             overrides);
+}
+
+std::filesystem::path scratch(const std::string& name) {
+  const auto dir = std::filesystem::temp_directory_path() /
+                   ("contactcal_bed_test_" + name + "_" + std::to_string(::getpid()));
+  std::filesystem::remove_all(dir);
+  return dir;
+}
+
+BedConfig small_bed(double particles) {
+  BedConfig config = testing::with_defaults<BedConfig>();
+  config.particles = particles;
+  return config;
+}
+
+double last(const Curve& c, const std::string& column) { return c.column(column).values.back(); }
+
+// A gas of `n` particles in a periodic box without walls or gravity, with random velocities of
+// zero sum: collisions with adhesion and friction, nothing from outside.
+Bed periodic_gas(std::size_t n, int threads) {
+  BedConfig config = small_bed(static_cast<double>(n));
+  config.threads = threads;
+  Bed bed(bed_contact(), config);
+  bed.insert_random();
+  bed.set_walls(false);
+  StagePhysics physics;  // adhesion on, no gravity, no drag
+  bed.set_physics(physics);
+  std::mt19937_64 rng(7);
+  std::normal_distribution<double> speed(0.0, 2e-5);  // [m/s]: overlaps of a few % of r
+  auto& P = const_cast<Particles&>(bed.particles());
+  Vec3<double> sum = Vec3<double>::Zero();
+  double mass = 0.0;
+  for (std::size_t p = 0; p < n; ++p) {
+    P.velocity[p] = Vec3<double>(speed(rng), speed(rng), speed(rng));
+    P.spin[p] = Vec3<double>(speed(rng), speed(rng), speed(rng)) / P.radius[p];
+    sum += P.mass[p] * P.velocity[p];
+    mass += P.mass[p];
+  }
+  for (std::size_t p = 0; p < n; ++p) P.velocity[p] -= sum / mass;
+  return bed;
+}
+
+TEST(Bed, PeriodicBoxConservesMomentum) {
+  // Every pair force acts equally and oppositely; the sum can only carry round-off. Issue: 1e-12
+  // relative to the sum of |m v|.
+  Bed bed = periodic_gas(300, 0);
+  const Vec3<double> start = bed.momentum();
+  double scale = 0.0;
+  for (std::size_t p = 0; p < bed.particles().size(); ++p)
+    scale += bed.particles().mass[p] * bed.particles().velocity[p].norm();
+  for (int s = 0; s < 3000; ++s) bed.step();
+  EXPECT_GT(bed.coordination_number(), 0.0) << "no collisions: the test would prove nothing";
+  EXPECT_GT(bed.rebuilds(), 1u) << "no pair-list rebuild crossed";
+  EXPECT_LT((bed.momentum() - start).norm() / scale, 1e-12);
+}
+
+TEST(Bed, OneAndTwoThreadsGiveTheSameBed) {
+  // Pair forces are computed independently and gathered per particle in pair order, so the
+  // thread count cannot change a single bit.
+  Bed one = periodic_gas(300, 1), two = periodic_gas(300, 2);
+  for (int s = 0; s < 2000; ++s) {
+    one.step();
+    two.step();
+  }
+  ASSERT_EQ(two.threads(), 2);
+  for (std::size_t p = 0; p < one.particles().size(); ++p) {
+    ASSERT_EQ(one.particles().position[p], two.particles().position[p]) << "particle " << p;
+    ASSERT_EQ(one.particles().spin[p], two.particles().spin[p]) << "particle " << p;
+  }
+}
+
+TEST(Bed, DepositSettlesWithSmallOverlaps) {
+  // Elastic law (linear spring-dashpot, the bed's k1 and restitution 0.5), 200 particles. Issue:
+  // settled (rms speed below settle_speed = 5e-8 m/s, i.e. kinetic energy per particle below
+  // 1/2 m v^2 = 1.9e-18 J for the mean particle) with the largest overlap below 1% of the radius.
+  const ParameterSet elastic = bed_contact({"normal.model=linear", "normal.stiffness=307.2",
+                                            "normal.damping=0.2057", "adhesion.model=none",
+                                            "sinter.model=none"});
+  BedRun run(elastic, small_bed(200), {Stage::deposit});
+  BedRunOptions options;
+  options.output = scratch("deposit");
+  ASSERT_EQ(run_bed(run, options), BedRunStatus::finished);
+  ASSERT_EQ(run.notes.size(), 2u) << "deposit did not settle: " << run.notes.back();
+  const Bed& bed = run.bed;
+  double mass = 0.0;
+  for (double m : bed.particles().mass) mass += m;
+  const double mean_mass = mass / 200.0;
+  const double threshold = 0.5 * mean_mass * std::pow(bed.config().settle_speed, 2);
+  EXPECT_LT(bed.kinetic_energy() / 200.0, threshold);
+  EXPECT_LT(bed.largest_overlap_ratio(), 0.01);
+  EXPECT_GT(bed.coordination_number(), 3.0) << "not a packing";
+  // The snapshot and the restart file of the stage are there.
+  EXPECT_TRUE(std::filesystem::exists(options.output / "vtk" / "bed_0000.vtu"));
+  EXPECT_TRUE(std::filesystem::exists(run.last_restart));
+  std::filesystem::remove_all(options.output);
+}
+
+TEST(Bed, FreePairSintersAsTheSingleContactProtocol) {
+  // Two equal particles alone in the bed (no wall, no gravity): the bed must reproduce the
+  // quasi-static sinter protocol of the same contact. The bed is dynamic: it starts at zero
+  // overlap and adhesion pulls the pair in within a few collision times (1.5 ms), which the
+  // protocol skips; 1% covers that transient at t >= 0.5 s.
+  const ParameterSet p = bed_contact({"sinter.tau=33.3"});
+  BedConfig config = small_bed(2);
+  config.min_radius = config.max_radius = p.particle.radius;
+  config.reference_box = 60e-6 * std::sqrt(2178.0 / 2.0);  // any box wider than 3 cells
+  Bed bed(p, config);
+  bed.add_particle(Vec3<double>(10e-6, 10e-6, 10e-6), 1.5e-6);
+  bed.add_particle(Vec3<double>(13e-6, 10e-6, 10e-6), 1.5e-6);
+  bed.set_walls(false);
+  StagePhysics sinter;
+  sinter.sinter = true;
+  sinter.temperature = 383.15;
+  bed.set_physics(sinter);
+
+  SinterConfig protocol = testing::with_defaults<SinterConfig>();
+  protocol.start_temperature = protocol.end_temperature = protocol.hold_temperature;
+  protocol.hold_time = 8.0;
+  protocol.time_step = 0.01;
+  protocol.output_interval = 0.5;
+  const Curve single = simulate_sinter(p, protocol);
+  const auto& t = single.column("time").values;
+  const auto& neck = single.column("neck_radius").values;
+  for (std::size_t row = 1; row < t.size(); ++row) {
+    while (bed.time() < t[row] - 0.5 * bed.time_step()) bed.step();
+    EXPECT_NEAR(bed.neck_statistics().mean / neck[row], 1.0, 0.01) << "t = " << t[row] << " s";
+  }
+  // Plateau: delta_p reaches delta_* = r/6 at tau delta_* / r_bar = 33.3 / 6 = 5.55 s.
+  EXPECT_EQ(bed.neck_statistics().capped_fraction, 1.0);
+  EXPECT_NEAR(single.result("plateau_time").value, 33.3 / 6.0, 0.01 * 33.3 / 6.0);
+}
+
+TEST(Bed, SinteredBedShrinksAndIndentsStiffer) {
+  // The chapter's bed scaled to 200 particles (same thickness), tau = 33.3 s so that the plateau
+  // (tau delta_*/r_bar ~ 5.5 s for a free contact) is reached in 8 s.
+  const ParameterSet p = bed_contact({"sinter.tau=33.3"});
+  BedConfig config = small_bed(200);
+  config.sinter_time = 8.0;
+  config.cool_time = 0.1;
+  config.indenter_radius = 8e-6;  // the contact stays inside the 18 um box
+  config.indent_depth = 1.5e-6;
+  config.indent_speed = 5e-6;
+  const auto dir = scratch("sinter");
+  BedRunOptions options;
+  options.output = dir;
+  options.write_vtk = false;
+  BedRun deposited(p, config, {Stage::deposit});
+  ASSERT_EQ(run_bed(deposited, options), BedRunStatus::finished);
+
+  BedRun loose = deposited;
+  loose.stages.push_back(Stage::indent);
+  ASSERT_EQ(run_bed(loose, options), BedRunStatus::finished);
+
+  BedRun sintered = deposited;
+  for (Stage s : {Stage::sinter, Stage::cool, Stage::indent}) sintered.stages.push_back(s);
+  ASSERT_EQ(run_bed(sintered, options), BedRunStatus::finished);
+
+  // The layer thickness decreases during sintering (the contacts close by up to delta_*).
+  const auto& stage = sintered.timeseries.column("stage").values;
+  const auto& thickness = sintered.timeseries.column("layer_thickness").values;
+  const auto& plastic = sintered.timeseries.column("plastic_fraction").values;
+  double at_start = std::nan(""), at_end = at_start, plastic_end = at_start;
+  for (std::size_t r = 0; r < stage.size(); ++r)
+    if (stage[r] == 1.0) {
+      if (std::isnan(at_start)) at_start = thickness[r];
+      at_end = thickness[r];
+      plastic_end = plastic[r];
+    }
+  EXPECT_LT(at_end, at_start - 0.05 * at_start) << "less than 5% shrinkage";
+  EXPECT_GT(plastic_end, 0.5) << "delta_p did not grow towards delta_*";
+
+  // Fig. 13-14 trend: the sintered layer resists the indenter more. Compared at the same depth on
+  // loading (80% of the turning depth), the sintered force is larger by more than a factor 1.5.
+  auto loading_force_at = [](const Curve& c, double depth) {
+    const auto& d = c.column("depth").values;
+    const auto& f = c.column("force").values;
+    for (std::size_t r = 1; r < d.size(); ++r)
+      if (d[r] >= depth && d[r - 1] < depth) return f[r];
+    return std::nan("");
+  };
+  const double f_loose = loading_force_at(loose.indentation, 0.8 * config.indent_depth);
+  const double f_sintered = loading_force_at(sintered.indentation, 0.8 * config.indent_depth);
+  EXPECT_GT(f_loose, 0.0);
+  EXPECT_GT(f_sintered, 1.5 * f_loose) << "loose " << f_loose << " N, sintered " << f_sintered << " N";
+  std::filesystem::remove_all(dir);
+}
+
+TEST(Bed, RestartedRunEqualsUninterruptedRun) {
+  // A restart file holds the whole state (positions, velocities, forces, pair histories, the
+  // run's progress); continuing it must reproduce the uninterrupted run exactly.
+  const ParameterSet p = bed_contact();
+  BedConfig config = small_bed(150);
+  config.deposit_time_limit = 1.0;  // a short, unsettled deposit is enough here
+  const auto dir = scratch("restart");
+  BedRunOptions options;
+  options.output = dir;
+  options.write_vtk = false;
+  // Uninterrupted, with a short sinter stage.
+  BedConfig short_sinter = config;
+  short_sinter.sinter_time = 0.2;
+  BedRun uninterrupted(p, short_sinter, {Stage::deposit, Stage::sinter});
+  ASSERT_EQ(run_bed(uninterrupted, options), BedRunStatus::finished);
+
+  // Interrupted by a "signal" half a second into the run, then continued from the file.
+  volatile std::sig_atomic_t stop = 0;
+  BedRunOptions interrupting = options;
+  interrupting.stop = &stop;
+  BedRun first(p, short_sinter, {Stage::deposit, Stage::sinter});
+  std::thread timer([&stop]() {
+    std::this_thread::sleep_for(std::chrono::milliseconds(500));
+    stop = 1;
+  });
+  const BedRunStatus status = run_bed(first, interrupting);
+  timer.join();
+  ASSERT_EQ(status, BedRunStatus::interrupted) << "the run finished before the interrupt";
+  BedRun continued = read_restart(first.last_restart);
+  EXPECT_EQ(continued.bed.steps(), first.bed.steps());
+  ASSERT_EQ(run_bed(continued, options), BedRunStatus::finished);
+  ASSERT_EQ(continued.bed.steps(), uninterrupted.bed.steps());
+  for (std::size_t i = 0; i < continued.bed.particles().size(); ++i)
+    ASSERT_EQ(continued.bed.particles().position[i], uninterrupted.bed.particles().position[i])
+        << "particle " << i;
+  EXPECT_EQ(continued.timeseries.rows(), uninterrupted.timeseries.rows());
+  EXPECT_EQ(last(continued.timeseries, "neck_radius_mean"),
+            last(uninterrupted.timeseries, "neck_radius_mean"));
+  std::filesystem::remove_all(dir);
+}
+
+TEST(Bed, RestartFileErrorsAreInputErrors) {
+  const auto dir = scratch("bad_restart");
+  std::filesystem::create_directories(dir);
+  const auto bad = dir / "restart.bin";
+  { std::ofstream(bad) << "not a restart"; }
+  EXPECT_THROW(read_restart(bad), InputError);
+  std::filesystem::remove_all(dir);
+}
+
+TEST(Bed, StageListsAreParsed) {
+  EXPECT_EQ(parse_stages("deposit,indent"), (std::vector<Stage>{Stage::deposit, Stage::indent}));
+  EXPECT_THROW(parse_stages("deposit,bake"), InputError);
+}
+
+}  // namespace
+}  // namespace contactcal::dem

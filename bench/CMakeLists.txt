@@ -7,3 +7,6 @@ target_compile_definitions(protocol_bench PRIVATE CONTACTCAL_SOURCE_DIR="${CMAKE
 add_executable(fit_bench fit_bench.cpp)
 target_link_libraries(fit_bench PRIVATE contactcal_fit benchmark::benchmark benchmark::benchmark_main)
 target_compile_definitions(fit_bench PRIVATE CONTACTCAL_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
+add_executable(bed_bench bed_bench.cpp)
+target_link_libraries(bed_bench PRIVATE contactcal_dem)
+target_compile_definitions(bed_bench PRIVATE CONTACTCAL_SOURCE_DIR="${CMAKE_SOURCE_DIR}")

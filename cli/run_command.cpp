@@ -31,7 +31,7 @@ void add_run_command(CLI::App& app, Action& action) {
       });
       for (const auto& w : summary.warnings) std::cerr << "calibrate: warning: " << w << "\n";
       std::cout << "wrote " << summary.written.size() << " files to " << *output << "/ ("
-                << summary.fits.size() << " fits): parameters.json, fits.csv, report.md, report.html, "
+                << summary.fits.size() << " fits): parameters.json, bed_parameters.json, fits.csv, report.md, report.html, "
                 << "curves/, plots/\n";
       if (!summary.failures.empty()) {
         std::cerr << "calibrate: failed: " << summary.failures.size()

@@ -45,6 +45,7 @@ void Particles::add(const Vec3<double>& centre, double r, double m) {
   inverse_mass.push_back(1.0 / m);
   // Solid sphere: I = (2/5) m r^2
   inverse_inertia.push_back(1.0 / (0.4 * m * r * r));
+  id.push_back(static_cast<std::uint32_t>(id.size()));
 }
 
 Bed::Bed(const ParameterSet& parameters, const BedConfig& config)
@@ -221,6 +222,44 @@ void Bed::rebuild_pairs() {
     std::vector<std::uint32_t> fill(cell_start.begin(), cell_start.end() - 1);
     for (std::size_t p = 0; p < n; ++p) members[fill[cell_of[p]]++] = static_cast<std::uint32_t>(p);
   }
+  // Renumber the particles in cell order, so that neighbours are close in memory (the pair loop
+  // then reads positions from cache). `members` lists the old indices in the new order.
+  std::vector<std::uint32_t> renumbered(n);
+  for (std::size_t k = 0; k < n; ++k) renumbered[members[k]] = static_cast<std::uint32_t>(k);
+  auto permute = [&](auto& values) {
+    auto copy = values;
+    for (std::size_t k = 0; k < n; ++k) values[k] = copy[members[k]];
+  };
+  for (auto* v : {&P.position, &P.velocity, &P.spin, &P.force, &P.torque, &P.predicted_velocity,
+                  &P.predicted_spin})
+    permute(*v);
+  for (auto* v : {&P.radius, &P.mass, &P.inverse_mass, &P.inverse_inertia}) permute(*v);
+  permute(P.id);
+  for (BodyContacts* body : {&wall_, &indenter_contacts_}) {
+    permute(body->state);
+    permute(body->force);
+    permute(body->torque);
+  }
+  {
+    auto old_cells = cell_of;
+    for (std::size_t k = 0; k < n; ++k) cell_of[k] = old_cells[members[k]];
+    for (std::size_t k = 0; k < n; ++k) members[k] = static_cast<std::uint32_t>(k);
+  }
+  // The old pairs in the new numbering, ordered by their key (lower index, higher index). A pair
+  // keeps its orientation (which particle is i): its history is written from i's side.
+  auto key_of = [](std::uint32_t a, std::uint32_t b) {
+    return (std::uint64_t{std::min(a, b)} << 32) | std::max(a, b);
+  };
+  std::vector<std::uint32_t> old_order(pairs_.size());
+  std::vector<std::uint64_t> old_keys(pairs_.size());
+  for (std::size_t k = 0; k < pairs_.size(); ++k) {
+    pairs_.i[k] = renumbered[pairs_.i[k]];
+    pairs_.j[k] = renumbered[pairs_.j[k]];
+    old_keys[k] = key_of(pairs_.i[k], pairs_.j[k]);
+    old_order[k] = static_cast<std::uint32_t>(k);
+  }
+  std::sort(old_order.begin(), old_order.end(),
+            [&](std::uint32_t a, std::uint32_t b) { return old_keys[a] < old_keys[b]; });
   PairList next;
   std::vector<std::uint32_t> candidates;
   for (std::size_t i = 0; i < n; ++i) {
@@ -247,23 +286,29 @@ void Bed::rebuild_pairs() {
     for (std::uint32_t j : candidates) {
       next.i.push_back(static_cast<std::uint32_t>(i));
       next.j.push_back(j);
-      next.offset.push_back(periodic_offset(P.position[i], P.position[j]));
     }
   }
-  // Carry the histories over: both lists are sorted by (i, j).
+  // Carry the histories (and orientations) over: both lists are in key order.
   const std::size_t count = next.size();
   next.state.resize(count);
-  for (std::size_t a = 0, b = 0; a < count && b < pairs_.size();) {
-    const auto key_new = (std::uint64_t{next.i[a]} << 32) | next.j[a];
-    const auto key_old = (std::uint64_t{pairs_.i[b]} << 32) | pairs_.j[b];
+  for (std::size_t a = 0, b = 0; a < count && b < old_order.size();) {
+    const auto key_new = key_of(next.i[a], next.j[a]);
+    const auto key_old = old_keys[old_order[b]];
     if (key_new == key_old) {
-      next.state[a++] = pairs_.state[b++];
+      const std::uint32_t old = old_order[b];
+      next.i[a] = pairs_.i[old];
+      next.j[a] = pairs_.j[old];
+      next.state[a++] = pairs_.state[old];
+      ++b;
     } else if (key_new < key_old) {
       ++a;
     } else {
       ++b;
     }
   }
+  next.offset.resize(count);
+  for (std::size_t k = 0; k < count; ++k)
+    next.offset[k] = periodic_offset(P.position[next.i[k]], P.position[next.j[k]]);
   next.force_on_i.assign(count, Vec3<double>::Zero());
   next.torque_on_i.assign(count, Vec3<double>::Zero());
   next.torque_on_j.assign(count, Vec3<double>::Zero());
@@ -536,6 +581,7 @@ void Bed::save_state(std::vector<char>& out) const {
                         &P.predicted_velocity, &P.predicted_spin})
     put_vector(out, *v);
   for (const auto* v : {&P.radius, &P.mass, &P.inverse_mass, &P.inverse_inertia}) put_vector(out, *v);
+  put_vector(out, P.id);
   put_vector(out, pairs_.i);
   put_vector(out, pairs_.j);
   put_vector(out, pairs_.offset);
@@ -575,6 +621,7 @@ void Bed::load_state(const char*& cursor, const char* end) {
                   &P.predicted_spin})
     get_vector(cursor, end, *v);
   for (auto* v : {&P.radius, &P.mass, &P.inverse_mass, &P.inverse_inertia}) get_vector(cursor, end, *v);
+  get_vector(cursor, end, P.id);
   get_vector(cursor, end, pairs_.i);
   get_vector(cursor, end, pairs_.j);
   get_vector(cursor, end, pairs_.offset);

@@ -117,19 +117,25 @@ Campaign read_campaign(const std::filesystem::path& path) {
       c.comparisons.push_back(cc);
     }
   }
-  if (root.contains("parameters")) {
-    const json& p = root["parameters"];
-    c.base_parameters = dir / text_of(p, "base", where + ": parameters");
+  // "parameters" writes parameters.json; "bed_parameters" the contact of the bed (calibrate bed).
+  for (const std::string key : {"parameters", "bed_parameters"}) {
+    if (!root.contains(key)) continue;
+    const json& p = root[key];
+    if (!p.is_object()) throw InputError(where + ": " + key + ": expected an object {\"base\", \"set\"}");
+    ParameterOutput output;
+    output.key = key;
+    output.base = dir / text_of(p, "base", where + ": " + key);
     if (p.contains("set")) {
       if (!p["set"].is_object())
-        throw InputError(where + ": parameters.set: expected {\"slot.name\": \"fit.parameter\"}");
-      for (const auto& [key, value] : p["set"].items()) {
-        if (!value.is_string() || key.find('.') == std::string::npos)
-          throw InputError(where + ": parameters.set." + key + ": expected \"slot.name\": "
+        throw InputError(where + ": " + key + ".set: expected {\"slot.name\": \"fit.parameter\"}");
+      for (const auto& [name, value] : p["set"].items()) {
+        if (!value.is_string() || name.find('.') == std::string::npos)
+          throw InputError(where + ": " + key + ".set." + name + ": expected \"slot.name\": "
                            "\"fit.parameter\" or a text value, found " + value.dump());
-        c.set.push_back({key, value.get<std::string>()});
+        output.set.push_back({name, value.get<std::string>()});
       }
     }
+    c.parameter_files.push_back(std::move(output));
   }
   return c;
 }
@@ -223,15 +229,16 @@ CampaignSummary run_campaign(const Campaign& campaign, const std::filesystem::pa
     }
   }
 
-  // parameters.json: the base file with the fitted values as {"value", "stderr"}.
-  if (!campaign.base_parameters.empty()) {
-    std::ifstream in(campaign.base_parameters);
-    if (!in) throw InputError(campaign.base_parameters.string() + ": cannot open the base parameter file");
+  // parameters.json (and bed_parameters.json): the base file with the fitted values as
+  // {"value", "stderr"}.
+  for (const ParameterOutput& file : campaign.parameter_files) {
+    std::ifstream in(file.base);
+    if (!in) throw InputError(file.base.string() + ": cannot open the base parameter file");
     json root = json::parse(in);
     root["_note"] = "Written by calibrate run from " + campaign.source.filename().string() +
                     ": fitted values carry their standard error; the rest is from " +
-                    campaign.base_parameters.filename().string();
-    for (const auto& [target, source] : campaign.set) {
+                    file.base.filename().string();
+    for (const auto& [target, source] : file.set) {
       const auto dot = target.find('.');
       const std::string slot = target.substr(0, dot), name = target.substr(dot + 1);
       const auto source_dot = source.rfind('.');
@@ -245,9 +252,9 @@ CampaignSummary run_campaign(const Campaign& campaign, const std::filesystem::pa
                           {"stderr", fit->second->result.stderr_of(parameter)}};
     }
     const std::string text = root.dump(2) + "\n";
-    parse_parameter_json(text, "parameters.json");  // it must be a valid parameter file
-    build_parameter_set(parse_parameter_json(text, "parameters.json")).check();
-    record("parameters.json", text);
+    // It must be a valid parameter file.
+    build_parameter_set(parse_parameter_json(text, file.file_name())).check();
+    record(file.file_name(), text);
   }
 
   // report.md and report.html

@@ -150,11 +150,14 @@ struct Particles {
   // Scratch of the step: end-of-step predictions (for dashpots) and half-step values (springs).
   std::vector<Vec3<double>> predicted_velocity, predicted_spin;
   std::vector<double> radius, mass, inverse_mass, inverse_inertia;
+  // Insertion index: the bed renumbers particles in cell order at every pair-list rebuild.
+  std::vector<std::uint32_t> id;
   std::size_t size() const { return radius.size(); }
   void add(const Vec3<double>& centre, double r, double m);
 };
 
-// The pair list: sorted by (i, j); j's image is at position[j] + offset.
+// The pair list, in the order of (min(i, j), max(i, j)); j's image is at position[j] + offset.
+// A pair keeps its orientation across rebuilds: its history is written from i's side.
 struct PairList {
   std::vector<std::uint32_t> i, j;
   std::vector<Vec3<double>> offset;

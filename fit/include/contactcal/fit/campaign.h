@@ -32,12 +32,19 @@ struct CampaignComparison {
   std::vector<std::string> fits;
 };
 
+// A parameter file the campaign writes: a base file with fitted values set into it.
+struct ParameterOutput {
+  std::string key;                                       // campaign key, e.g. "parameters"
+  std::filesystem::path base;
+  std::vector<std::pair<std::string, std::string>> set;  // "slot.name" -> "fit.parameter" or a literal
+  std::string file_name() const { return key + ".json"; }
+};
+
 struct Campaign {
   std::filesystem::path source;
   std::vector<CampaignFit> fits;
   std::vector<CampaignComparison> comparisons;
-  std::filesystem::path base_parameters;                 // empty: no parameters.json
-  std::vector<std::pair<std::string, std::string>> set;  // "slot.name" -> "fit.parameter" or a literal
+  std::vector<ParameterOutput> parameter_files;  // "parameters" -> parameters.json, "bed_parameters" -> ...
 };
 
 Campaign read_campaign(const std::filesystem::path& path);

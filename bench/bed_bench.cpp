@@ -1,0 +1,169 @@
+// Bed benchmark (issue 5): particle-steps per second on a settled bed, for the chapter's 2178
+// particles and for 8x and 64x as many (tiled copies of the same bed, so the local structure and
+// the contacts per particle do not change), on 1 and 2 threads, with the linear spring-dashpot law
+// and with the full chapter law. With --lammps DIR it also writes the 2178-particle bed as a
+// LAMMPS data file and an input deck of the same linear physics (bench/bed_vs_lammps.sh runs it).
+//
+//   bed_bench SETTLED_RESTART [--lammps DIR] [--quick]
+#include <chrono>
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <iomanip>
+#include <iostream>
+#include <string>
+
+#include "contactcal/data/parameter_file.h"
+#include "contactcal/dem/stages.h"
+
+using namespace contactcal;
+using namespace contactcal::dem;
+
+namespace {
+
+const std::string kContact = std::string(CONTACTCAL_SOURCE_DIR) + "/data/sets/params/polystyrene_sinter.json";
+
+// The LAMMPS-comparable physics: linear spring-dashpot normal, linear tangential spring with
+// Coulomb yield (no tangential dashpot), no adhesion.
+ParameterSet linear_law() {
+  return read_parameter_file(kContact, {"normal.model=linear", "normal.stiffness=307.2",
+                                        "normal.damping=0.2057", "adhesion.model=none",
+                                        "sinter.model=none"});
+}
+// The full chapter law: plastic, adhesive, sliding, rolling, torsion, sintering.
+ParameterSet full_law() {
+  return read_parameter_file(kContact, {"rolling.model=linear", "rolling.stiffness=87.8",
+                                        "rolling.mu=0.01", "torsion.model=linear",
+                                        "torsion.stiffness=87.8", "torsion.mu=0.01"});
+}
+
+// `source` tiled nx x nx laterally and nz times vertically (stacked one layer height apart).
+Bed tiled(const Bed& source, const ParameterSet& law, int nx, int nz, int threads) {
+  BedConfig config = source.config();
+  const std::size_t n = source.particles().size();
+  const double copies = nx * nx * nz;
+  config.particles = static_cast<double>(n) * copies;
+  // box_side = reference_box sqrt(N / 2178): choose reference_box for a box nx times as wide.
+  config.reference_box = nx * source.box_side() / std::sqrt(config.particles / 2178.0);
+  config.threads = threads;
+  Bed bed(law, config);
+  double top = 0.0;
+  for (std::size_t p = 0; p < n; ++p)
+    top = std::max(top, source.particles().position[p].z() + source.particles().radius[p]);
+  for (int z = 0; z < nz; ++z)
+    for (int y = 0; y < nx; ++y)
+      for (int x = 0; x < nx; ++x)
+        for (std::size_t p = 0; p < n; ++p) {
+          const Vec3<double> shift(x * source.box_side(), y * source.box_side(), z * (top + 1e-6));
+          bed.add_particle(source.particles().position[p] + shift, source.particles().radius[p]);
+        }
+  // The settling acceleration of the deposit keeps the contacts closed without adhesion (under
+  // the physical g / mass_scale an adhesionless bed unloads and its contacts open).
+  StagePhysics physics;
+  physics.gravity = config.deposit_acceleration;
+  physics.sinter = true;  // a no-op for the linear law (no sinter slot)
+  physics.temperature = config.sinter_temperature;
+  bed.set_physics(physics);
+  return bed;
+}
+
+struct Rate {
+  double particle_steps_per_second = 0.0;
+  double contacts_per_particle = 0.0;
+};
+
+// The best of three timed runs of `steps` steps (this machine's timings scatter by +-30%).
+Rate measure(Bed& bed, int steps) {
+  for (int s = 0; s < 20; ++s) bed.step();  // pair list built, contacts settled in
+  double best = kInfinity;
+  for (int repeat = 0; repeat < 3; ++repeat) {
+    const auto start = std::chrono::steady_clock::now();
+    for (int s = 0; s < steps; ++s) bed.step();
+    best = std::min(best, std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count());
+  }
+  return {static_cast<double>(steps) * static_cast<double>(bed.particles().size()) / best,
+          bed.coordination_number()};
+}
+
+void write_lammps(const Bed& bed, const std::filesystem::path& dir, int steps) {
+  std::filesystem::create_directories(dir);
+  const auto& P = bed.particles();
+  const BedConfig& c = bed.config();
+  double top = 0.0;
+  for (std::size_t p = 0; p < P.size(); ++p) top = std::max(top, P.position[p].z() + P.radius[p]);
+  std::ofstream data(dir / "bed.data");
+  data << std::setprecision(17) << "contactcal settled bed (SI units)\n\n"
+       << P.size() << " atoms\n1 atom types\n\n0 " << bed.box_side() << " xlo xhi\n0 "
+       << bed.box_side() << " ylo yhi\n0 " << 3.0 * top << " zlo zhi\n\nAtoms # sphere\n\n";
+  const double density = c.mass_scale * bed.parameters().particle.density;
+  for (std::size_t p = 0; p < P.size(); ++p)
+    data << p + 1 << " 1 " << 2.0 * P.radius[p] << " " << density << " " << P.position[p].x() << " "
+         << P.position[p].y() << " " << P.position[p].z() << "\n";
+  // gran/hooke/history: F_n = k_n delta - m_eff gamma_n v_n, so gamma_n = gamma / m_eff (of the
+  // mean pair); tangential spring k_t with Coulomb yield mu, no tangential dashpot.
+  const double r = 0.5 * (c.min_radius + c.max_radius);
+  const double m_eff = 0.5 * density * 4.0 / 3.0 * M_PI * r * r * r;
+  const double gamma_n = 0.2057 / m_eff;
+  std::ofstream deck(dir / "bed.in");
+  deck << std::setprecision(10) << "# The same settled bed and physics as contactcal's bed_bench\n"
+       << "units si\natom_style sphere\nboundary p p f\nnewton off\ncomm_modify vel yes\n"
+       << "read_data bed.data\n"
+       << "pair_style gran/hooke/history 307.2 87.8 " << gamma_n << " 0 0.5 0\npair_coeff * *\n"
+       << "neighbor " << 0.1 * c.min_radius << " bin\nneigh_modify delay 0 every 1 check yes\n"
+       << "fix integrate all nve/sphere\nfix weight all gravity " << c.deposit_acceleration
+       << " vector 0 0 -1\n"
+       << "fix base all wall/gran hooke/history 307.2 87.8 " << gamma_n << " 0 0.5 0 zplane 0.0 NULL\n"
+       << "timestep " << bed.time_step() << "\nthermo 1000\nrun 20\nrun " << steps << "\n";
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  if (argc < 2) {
+    std::cerr << "usage: bed_bench SETTLED_RESTART [--lammps DIR] [--quick]\n";
+    return 2;
+  }
+  std::filesystem::path lammps;
+  bool quick = false;
+  for (int a = 2; a < argc; ++a) {
+    const std::string arg = argv[a];
+    if (arg == "--lammps" && a + 1 < argc) lammps = argv[++a];
+    else if (arg == "--quick") quick = true;
+  }
+  try {
+    const BedRun settled = read_restart(argv[1]);
+    const int base_steps = quick ? 300 : 1000;
+    if (!lammps.empty()) write_lammps(settled.bed, lammps, base_steps);
+    std::cout << "bed benchmark: settled bed of " << settled.bed.particles().size()
+              << " particles, time step " << settled.bed.time_step() << " s\n";
+    std::cout << "law     particles  threads  M particle-steps/s  ns/particle-step  contacts/particle\n";
+    struct Case {
+      const char* law;
+      int nx, nz;
+    };
+    double linear_one_thread = 0.0;
+    for (const Case& k : {Case{"linear", 1, 1}, Case{"linear", 2, 2}, Case{"linear", 8, 1},
+                          Case{"full", 1, 1}, Case{"full", 8, 1}}) {
+      for (int threads : {1, 2}) {
+        const ParameterSet law = std::string(k.law) == "linear" ? linear_law() : full_law();
+        Bed bed = tiled(settled.bed, law, k.nx, k.nz, threads);
+        const int copies = k.nx * k.nx * k.nz;
+        const int steps = std::max(20, base_steps / copies);
+        const Rate rate = measure(bed, steps);
+        if (std::string(k.law) == "linear" && copies == 1 && threads == 1)
+          linear_one_thread = rate.particle_steps_per_second;
+        std::cout << std::left << std::setw(8) << k.law << std::right << std::setw(9)
+                  << bed.particles().size() << std::setw(9) << threads << std::fixed
+                  << std::setprecision(2) << std::setw(20) << rate.particle_steps_per_second / 1e6
+                  << std::setprecision(1) << std::setw(18) << 1e9 / rate.particle_steps_per_second
+                  << std::setprecision(2) << std::setw(19) << rate.contacts_per_particle << "\n"
+                  << std::defaultfloat;
+      }
+    }
+    std::cout << "contactcal_linear_1thread_particle_steps_per_second " << linear_one_thread << "\n";
+  } catch (const std::exception& e) {
+    std::cerr << "bed_bench: " << e.what() << "\n";
+    return 1;
+  }
+  return 0;
+}

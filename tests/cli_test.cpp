@@ -168,6 +168,38 @@ TEST(Cli, RunWritesEveryResultFileAndReplacesThePreviousResultsOnlyAtTheEnd) {
   // parameters.json is a complete parameter file: `simulate` accepts it.
   const CommandResult replay = calibrate("simulate friction_loop --params " + out + "/parameters.json");
   EXPECT_EQ(replay.code, 0) << replay.output;
+  // bed_parameters.json: the polystyrene contact with the fitted sinter law, which the bed reads.
+  const CommandResult bed = calibrate("bed --params " + out + "/bed_parameters.json --particles 100 "
+                                      "--stage deposit --set bed.deposit_time_limit=0.2s -o " +
+                                      out + "/bed");
+  EXPECT_EQ(bed.code, 0) << bed.output;
+  EXPECT_TRUE(std::filesystem::exists(out + "/bed/timeseries.csv")) << bed.output;
+}
+
+TEST(Cli, BedStopsOnSigtermWithARestartFileAndContinuesFromIt) {
+  const std::string out = scratch_dir() + "/bed";
+  std::filesystem::remove_all(out);
+  const CommandResult bad = calibrate("bed --stage deposit,bake -o " + out);
+  EXPECT_EQ(bad.code, 2) << bad.output;
+  EXPECT_NE(bad.output.find("unknown stage 'bake'"), std::string::npos) << bad.output;
+  // SIGTERM half a second in: exit 128 + 15, the outputs so far and a restart file are written.
+  const std::string command = "sh -c '" + std::string(CONTACTCAL_CALIBRATE) +
+                              " bed --particles 100 --stage deposit --set bed.threads=1 -o " + out +
+                              " >/dev/null 2>&1 & pid=$!; sleep 0.5; kill -TERM $pid; wait $pid; "
+                              "echo $?'";
+  FILE* pipe = popen(command.c_str(), "r");
+  char code[16] = {0};
+  ASSERT_NE(fgets(code, sizeof code, pipe), nullptr);
+  pclose(pipe);
+  EXPECT_EQ(std::atoi(code), 143);
+  ASSERT_TRUE(std::filesystem::exists(out + "/timeseries.csv"));
+  std::string restart;
+  for (const auto& entry : std::filesystem::directory_iterator(out))
+    if (entry.path().filename().string().rfind("restart_", 0) == 0) restart = entry.path().string();
+  ASSERT_FALSE(restart.empty());
+  const CommandResult continued = calibrate("bed --restart " + restart + " -o " + out);
+  EXPECT_EQ(continued.code, 0) << continued.output;
+  EXPECT_TRUE(std::filesystem::exists(restart)) << "the input restart file was replaced";
 }
 
 TEST(Cli, FitPrintsJsonAndBadDataExitsTwo) {

@@ -221,7 +221,10 @@ TEST(Bed, RestartedRunEqualsUninterruptedRun) {
   // run's progress); continuing it must reproduce the uninterrupted run exactly.
   const ParameterSet p = bed_contact();
   BedConfig config = small_bed(150);
-  config.deposit_time_limit = 1.0;  // a short, unsettled deposit is enough here
+  // A deposit that runs to its time limit (about 100k particle-steps per 0.1 s of bed time), long
+  // enough for the interrupt below to land inside it on any machine.
+  config.deposit_time_limit = 3.0;
+  config.settle_speed = 1e-15;
   const auto dir = scratch("restart");
   BedRunOptions options;
   options.output = dir;
@@ -232,13 +235,13 @@ TEST(Bed, RestartedRunEqualsUninterruptedRun) {
   BedRun uninterrupted(p, short_sinter, {Stage::deposit, Stage::sinter});
   ASSERT_EQ(run_bed(uninterrupted, options), BedRunStatus::finished);
 
-  // Interrupted by a "signal" half a second into the run, then continued from the file.
+  // Interrupted by a "signal" 0.2 s into the run, then continued from the file.
   volatile std::sig_atomic_t stop = 0;
   BedRunOptions interrupting = options;
   interrupting.stop = &stop;
   BedRun first(p, short_sinter, {Stage::deposit, Stage::sinter});
   std::thread timer([&stop]() {
-    std::this_thread::sleep_for(std::chrono::milliseconds(500));
+    std::this_thread::sleep_for(std::chrono::milliseconds(200));
     stop = 1;
   });
   const BedRunStatus status = run_bed(first, interrupting);

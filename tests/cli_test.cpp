@@ -184,7 +184,8 @@ TEST(Cli, BedStopsOnSigtermWithARestartFileAndContinuesFromIt) {
   EXPECT_NE(bad.output.find("unknown stage 'bake'"), std::string::npos) << bad.output;
   // SIGTERM half a second in: exit 128 + 15, the outputs so far and a restart file are written.
   const std::string command = "sh -c '" + std::string(CONTACTCAL_CALIBRATE) +
-                              " bed --particles 100 --stage deposit --set bed.threads=1 -o " + out +
+                              " bed --particles 100 --stage deposit --set bed.threads=1 "
+                              "--set bed.settle_speed=1e-15 --set bed.deposit_time_limit=4s -o " + out +
                               " >/dev/null 2>&1 & pid=$!; sleep 0.5; kill -TERM $pid; wait $pid; "
                               "echo $?'";
   FILE* pipe = popen(command.c_str(), "r");

@@ -506,12 +506,12 @@ Bed::NeckStatistics Bed::neck_statistics() const {
   std::size_t capped = 0;
   for (std::size_t k = 0; k < pairs_.size(); ++k) {
     const std::uint32_t i = pairs_.i[k], j = pairs_.j[k];
-    const double distance = (P.position[i] - P.position[j] - pairs_.offset[k]).norm();
-    const double overlap = P.radius[i] + P.radius[j] - distance;
-    if (!(overlap > 0.0)) continue;
-    // r_bar = 2 r_i r_j / (r_i + r_j); x = sqrt(r_bar delta) (reading notes)
-    const double harmonic = 2.0 * P.radius[i] * P.radius[j] / (P.radius[i] + P.radius[j]);
-    const double neck = std::sqrt(harmonic * overlap);
+    // The contact's own geometry: x = sqrt(r_bar delta) as the sinter law sees it.
+    const auto g = sphere_sphere_geometry(P.position[i], P.radius[i], P.mass[i],
+                                          Vec3<double>(P.position[j] + pairs_.offset[k]),
+                                          P.radius[j], P.mass[j]);
+    if (!(g.overlap > 0.0)) continue;
+    const double neck = g.neck_radius();
     sum += neck;
     sum_squares += neck * neck;
     ++out.contacts;

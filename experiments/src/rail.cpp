@@ -37,8 +37,8 @@ Curve simulate_rail(const ParameterSet& rail, const ParameterSet& indenter,
   curve.protocol = "rail";
   curve.notes.push_back(std::string("time scaling: ") + std::string(kRailScaling));
   drive_flat_indenter(system, top,
-                      {config.normal_load, config.travel, config.speed,
-                       static_cast<int>(std::lround(config.steps)), config.averaging_fraction},
+                      {config.normal_load, config.travel, config.speed, config.step_count(),
+                       config.averaging_fraction},
                       curve);
   curve.results.push_back({"rail_angle", alpha, "rad", "inclination of the rail walls"});
   // The rail contacts' normal loads: F / (2 cos alpha) only without friction; the sliding springs

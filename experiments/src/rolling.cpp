@@ -29,8 +29,8 @@ Curve simulate_rolling(const ParameterSet& substrate, const ParameterSet& indent
   curve.protocol = "rolling";
   curve.notes.push_back(std::string("time scaling: ") + std::string(kRollingScaling));
   drive_flat_indenter(system, top,
-                      {config.normal_load, config.travel, config.speed,
-                       static_cast<int>(std::lround(config.steps)), config.averaging_fraction},
+                      {config.normal_load, config.travel, config.speed, config.step_count(),
+                       config.averaging_fraction},
                       curve);
   return curve;
 }

@@ -20,18 +20,14 @@
 
 #include "contactcal/contact/curve.h"
 #include "contactcal/contact/parameter_set.h"
+#include "contactcal/experiments/flat_indenter_settings.h"
 
 namespace contactcal {
 
-struct RailConfig {
+struct RailConfig : FlatIndenterSettings {
   using Scalar = double;
   static constexpr std::string_view model_name = "rail";
   double rail_angle = 0.7853981633974483;  // [rad] (45 deg)
-  double normal_load = 1e-3;               // [N]
-  double travel = 10e-6;                   // [m]
-  double speed = 1e-6;                     // [m/s]
-  double steps = 1000;
-  double averaging_fraction = 0.5;
 
   template <class Self, class V>
   static void visit(Self& self, V&& visitor) {
@@ -39,25 +35,11 @@ struct RailConfig {
                           "inclination alpha of each rail wall (e.g. 45deg); 0 is a flat surface",
                           0.7853981633974483, Range{0.0, 1.5707963267948966, true, false}},
             self.rail_angle);
-    visitor(ParameterInfo{"normal_load", "N", "constant normal load on the indenter", 1e-3,
-                          kPositive},
-            self.normal_load);
-    visitor(ParameterInfo{"travel", "m", "travel of the indenter along the rail", 10e-6,
-                          kPositive},
-            self.travel);
-    visitor(ParameterInfo{"speed", "m/s", "speed of the indenter", 1e-6, kPositive}, self.speed);
-    visitor(ParameterInfo{"steps", "1", "quasi-static steps over the travel", 1000,
-                          Range{10.0, 1e7, true, true}},
-            self.steps);
-    visitor(ParameterInfo{"averaging_fraction", "1", "central fraction of the travel averaged",
-                          0.5, Range{0.0, 1.0, false, true}},
-            self.averaging_fraction);
+    FlatIndenterSettings::visit(self, visitor);
   }
 };
 
-inline constexpr std::string_view kRailScaling =
-    "none: inertia dropped (force and torque balance of the particle at every step) in real "
-    "time; protocol.steps sets the resolution only";
+inline constexpr std::string_view kRailScaling = kFlatIndenterScaling;
 
 // Contacts 0 and 1 are the rail walls (y < 0 and y > 0), contact 2 the indenter. Columns and
 // results: see drive_flat_indenter (protocol_support.h).

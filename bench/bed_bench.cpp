@@ -11,6 +11,7 @@
 #include <fstream>
 #include <iomanip>
 #include <iostream>
+#include <sstream>
 #include <string>
 
 #include "contactcal/data/parameter_file.h"
@@ -85,7 +86,8 @@ Rate measure(Bed& bed, int steps) {
           bed.coordination_number()};
 }
 
-void write_lammps(const Bed& bed, const std::filesystem::path& dir, int steps) {
+void write_lammps(const Bed& bed, const ParameterSet& law, const std::filesystem::path& dir,
+                  int steps) {
   std::filesystem::create_directories(dir);
   const auto& P = bed.particles();
   const BedConfig& c = bed.config();
@@ -99,20 +101,27 @@ void write_lammps(const Bed& bed, const std::filesystem::path& dir, int steps) {
   for (std::size_t p = 0; p < P.size(); ++p)
     data << p + 1 << " 1 " << 2.0 * P.radius[p] << " " << density << " " << P.position[p].x() << " "
          << P.position[p].y() << " " << P.position[p].z() << "\n";
-  // gran/hooke/history: F_n = k_n delta - m_eff gamma_n v_n, so gamma_n = gamma / m_eff (of the
-  // mean pair); tangential spring k_t with Coulomb yield mu, no tangential dashpot.
+  // The bed's linear law in gran/hooke/history terms: F_n = k_n delta - m_eff gamma_n v_n, so
+  // gamma_n = gamma / m_eff (of the mean pair: LAMMPS's damping is per unit mass, ours per
+  // contact); tangential spring k_t with Coulomb yield mu and its dashpot per unit mass.
+  const ContactModel<double> model = law.particle_particle();
+  const auto& normal = std::get<LinearNormal<double>>(model.normal);
+  const auto& sliding = std::get<LinearSliding<double>>(model.sliding);
   const double r = 0.5 * (c.min_radius + c.max_radius);
   const double m_eff = 0.5 * density * 4.0 / 3.0 * M_PI * r * r * r;
-  const double gamma_n = 0.2057 / m_eff;
+  const double gamma_n = normal.damping / m_eff, gamma_t = sliding.damping / m_eff;
+  std::ostringstream coefficients;
+  coefficients << std::setprecision(10) << normal.stiffness << " " << sliding.stiffness << " "
+               << gamma_n << " " << gamma_t << " " << sliding.mu << " " << (gamma_t > 0.0 ? 1 : 0);
   std::ofstream deck(dir / "bed.in");
   deck << std::setprecision(10) << "# The same settled bed and physics as contactcal's bed_bench\n"
        << "units si\natom_style sphere\nboundary p p f\nnewton off\ncomm_modify vel yes\n"
        << "read_data bed.data\n"
-       << "pair_style gran/hooke/history 307.2 87.8 " << gamma_n << " 0 0.5 0\npair_coeff * *\n"
+       << "pair_style gran/hooke/history " << coefficients.str() << "\npair_coeff * *\n"
        << "neighbor " << 0.1 * c.min_radius << " bin\nneigh_modify delay 0 every 1 check yes\n"
        << "fix integrate all nve/sphere\nfix weight all gravity " << c.deposit_acceleration
        << " vector 0 0 -1\n"
-       << "fix base all wall/gran hooke/history 307.2 87.8 " << gamma_n << " 0 0.5 0 zplane 0.0 NULL\n"
+       << "fix base all wall/gran hooke/history " << coefficients.str() << " zplane 0.0 NULL\n"
        << "timestep " << bed.time_step() << "\nthermo 1000\nrun 20\nrun " << steps << "\n";
 }
 
@@ -133,7 +142,7 @@ int main(int argc, char** argv) {
   try {
     const BedRun settled = read_restart(argv[1]);
     const int base_steps = quick ? 300 : 1000;
-    if (!lammps.empty()) write_lammps(settled.bed, lammps, base_steps);
+    if (!lammps.empty()) write_lammps(settled.bed, linear_law(), lammps, base_steps);
     std::cout << "bed benchmark: settled bed of " << settled.bed.particles().size()
               << " particles, time step " << settled.bed.time_step() << " s\n";
     std::cout << "law     particles  threads  M particle-steps/s  ns/particle-step  contacts/particle\n";

@@ -55,16 +55,17 @@ Bed periodic_gas(std::size_t n, int threads) {
   bed.set_physics(physics);
   std::mt19937_64 rng(7);
   std::normal_distribution<double> speed(0.0, 2e-5);  // [m/s]: overlaps of a few % of r
-  auto& P = const_cast<Particles&>(bed.particles());
+  const Particles& P = bed.particles();
+  std::vector<Vec3<double>> velocity(n), spin(n);
   Vec3<double> sum = Vec3<double>::Zero();
   double mass = 0.0;
   for (std::size_t p = 0; p < n; ++p) {
-    P.velocity[p] = Vec3<double>(speed(rng), speed(rng), speed(rng));
-    P.spin[p] = Vec3<double>(speed(rng), speed(rng), speed(rng)) / P.radius[p];
-    sum += P.mass[p] * P.velocity[p];
+    velocity[p] = Vec3<double>(speed(rng), speed(rng), speed(rng));
+    spin[p] = Vec3<double>(speed(rng), speed(rng), speed(rng)) / P.radius[p];
+    sum += P.mass[p] * velocity[p];
     mass += P.mass[p];
   }
-  for (std::size_t p = 0; p < n; ++p) P.velocity[p] -= sum / mass;
+  for (std::size_t p = 0; p < n; ++p) bed.set_motion(p, velocity[p] - sum / mass, spin[p]);
   return bed;
 }
 
@@ -108,7 +109,8 @@ TEST(Bed, DepositSettlesWithSmallOverlaps) {
   BedRunOptions options;
   options.output = scratch("deposit");
   ASSERT_EQ(run_bed(run, options), BedRunStatus::finished);
-  ASSERT_EQ(run.notes.size(), 2u) << "deposit did not settle: " << run.notes.back();
+  for (const auto& note : run.notes)
+    ASSERT_EQ(note.find("not settled"), std::string::npos) << note;
   const Bed& bed = run.bed;
   double mass = 0.0;
   for (double m : bed.particles().mass) mass += m;
@@ -149,13 +151,17 @@ TEST(Bed, FreePairSintersAsTheSingleContactProtocol) {
   const Curve single = simulate_sinter(p, protocol);
   const auto& t = single.column("time").values;
   const auto& neck = single.column("neck_radius").values;
+  double plateau = std::nan("");
   for (std::size_t row = 1; row < t.size(); ++row) {
-    while (bed.time() < t[row] - 0.5 * bed.time_step()) bed.step();
+    while (bed.time() < t[row] - 0.5 * bed.time_step()) {
+      bed.step();
+      if (std::isnan(plateau) && bed.neck_statistics().capped_fraction == 1.0) plateau = bed.time();
+    }
     EXPECT_NEAR(bed.neck_statistics().mean / neck[row], 1.0, 0.01) << "t = " << t[row] << " s";
   }
-  // Plateau: delta_p reaches delta_* = r/6 at tau delta_* / r_bar = 33.3 / 6 = 5.55 s.
-  EXPECT_EQ(bed.neck_statistics().capped_fraction, 1.0);
-  EXPECT_NEAR(single.result("plateau_time").value, 33.3 / 6.0, 0.01 * 33.3 / 6.0);
+  // Plateau: delta_p reaches delta_* = r/6 at tau delta_* / r_bar = 33.3 / 6 = 5.55 s (Eq. 13 at
+  // f_ep = f_a); 1% as above.
+  EXPECT_NEAR(plateau, 33.3 / 6.0, 0.01 * 33.3 / 6.0);
 }
 
 TEST(Bed, SinteredBedShrinksAndIndentsStiffer) {
@@ -194,7 +200,14 @@ TEST(Bed, SinteredBedShrinksAndIndentsStiffer) {
       at_end = thickness[r];
       plastic_end = plastic[r];
     }
+  // A free contact closes by delta_* = r/6 at the plateau, a vertical strain of about
+  // delta_* / (2 r) = 8% for a column of contacts; the bed shrinks sideways only where it can, so
+  // at least 5% is asked (measured: 14%, adhesion switched on at the start of sintering adds to it).
   EXPECT_LT(at_end, at_start - 0.05 * at_start) << "less than 5% shrinkage";
+  std::cout << "layer thickness: " << at_start << " m at the start of sintering, " << at_end
+            << " m at the end\n";
+  // 8 s is 1.4 times the free contact's plateau time; even at the bed's measured 70-80% of the
+  // free rate (README) the mean delta_p is past half of delta_*.
   EXPECT_GT(plastic_end, 0.5) << "delta_p did not grow towards delta_*";
 
   // Fig. 13-14 trend: the sintered layer resists the indenter more. Measured as the work of the
@@ -260,13 +273,65 @@ TEST(Bed, RestartedRunEqualsUninterruptedRun) {
   std::filesystem::remove_all(dir);
 }
 
-TEST(Bed, RestartFileErrorsAreInputErrors) {
+TEST(Bed, RestartFileErrorsNameTheFileAndWhatWasFound) {
   const auto dir = scratch("bad_restart");
   std::filesystem::create_directories(dir);
   const auto bad = dir / "restart.bin";
   { std::ofstream(bad) << "not a restart"; }
-  EXPECT_THROW(read_restart(bad), InputError);
+  try {
+    read_restart(bad);
+    FAIL() << "no error";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find(bad.string()), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("CCBEDRS1"), std::string::npos) << e.what();
+  }
+  // A restart file cut short: the message says where and how many bytes were missing.
+  BedRun run(bed_contact(), small_bed(20), {Stage::deposit});
+  run.bed.insert_random();
+  const auto good = dir / "good.bin";
+  write_restart(good, run);
+  const auto size = std::filesystem::file_size(good);
+  std::filesystem::resize_file(good, size - 10);
+  try {
+    read_restart(good);
+    FAIL() << "no error";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("truncated at byte"), std::string::npos) << e.what();
+  }
   std::filesystem::remove_all(dir);
+}
+
+TEST(Bed, NeckCurveDoesNotDependOnTheMassScale) {
+  // The mass scale slows the dynamics (t_c ~ sqrt(m)), not the sintering: the same packing
+  // sintered at mass_scale 1e11 and 4e11 (t_c twice as long) must give the same mean neck radius.
+  // 1%: the contacts relax within a few t_c (1.5 and 3 ms) of each neck change, and the sinter
+  // steps are 31 and 62 us against a 5.55 s plateau time.
+  const ParameterSet p = bed_contact({"sinter.tau=33.3"});
+  BedConfig config = small_bed(200);
+  BedRun deposited(p, config, {Stage::deposit});
+  BedRunOptions options;
+  options.output = scratch("mass_scale");
+  options.write_vtk = false;
+  ASSERT_EQ(run_bed(deposited, options), BedRunStatus::finished);
+  std::vector<double> necks;
+  for (double scale : {1e11, 4e11}) {
+    BedConfig scaled = config;
+    scaled.mass_scale = scale;
+    Bed bed(p, scaled);
+    for (std::size_t q = 0; q < deposited.bed.particles().size(); ++q)
+      bed.add_particle(deposited.bed.particles().position[q], deposited.bed.particles().radius[q]);
+    StagePhysics sinter;
+    sinter.sinter = true;
+    sinter.gravity = scaled.gravity / scale;
+    bed.set_physics(sinter);
+    while (bed.time() < 2.0) bed.step();
+    necks.push_back(bed.neck_statistics().mean);
+  }
+  EXPECT_GT(necks[0], 0.0);
+  EXPECT_NEAR(necks[1] / necks[0], 1.0, 0.01) << necks[0] << " m vs " << necks[1] << " m";
+  std::cout << "mean neck radius after 2 s: " << necks[0] << " m (mass x 1e11), " << necks[1]
+            << " m (x 4e11)\n";
+  std::filesystem::remove_all(options.output);
 }
 
 TEST(Bed, StageListsAreParsed) {

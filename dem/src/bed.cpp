@@ -67,7 +67,6 @@ Bed::Bed(const ParameterSet& parameters, const BedConfig& config)
   dt_ = collision_time_ / config_.steps_per_collision;
   cutoff_margin_ = std::max(pair_model_.interaction_range(), 0.0);
   skin_ = 0.1 * config_.min_radius;
-  wall_.state.clear();
   set_physics(StagePhysics{});
 }
 
@@ -98,16 +97,22 @@ void Bed::add_particle(const Vec3<double>& centre, double radius) {
   forces_ready_ = false;
 }
 
+void Bed::set_motion(std::size_t p, const Vec3<double>& velocity, const Vec3<double>& spin) {
+  particles_.velocity.at(p) = velocity;
+  particles_.spin.at(p) = spin;
+  forces_ready_ = false;  // dashpots depend on the velocities
+}
+
 void Bed::insert_random() {
   const std::size_t n = config_.particle_count();
   std::mt19937_64 rng(static_cast<std::uint64_t>(config_.seed));
   std::uniform_real_distribution<double> unit(0.0, 1.0);
   const double r_min = config_.min_radius, r_max = config_.max_radius;
-  // <r^3> of a uniform radius distribution
-  const double mean_cube = (std::pow(r_max, 4) - std::pow(r_min, 4)) /
-                           (4.0 * std::max(r_max - r_min, 1e-300 * r_max));
+  // <r^3> of a uniform radius distribution: (r_max^4 - r_min^4) / (4 (r_max - r_min)).
   const double mean_volume =
-      r_max > r_min ? 4.0 / 3.0 * std::numbers::pi * mean_cube : sphere_volume(r_max);
+      r_max > r_min ? 4.0 / 3.0 * std::numbers::pi * (std::pow(r_max, 4) - std::pow(r_min, 4)) /
+                          (4.0 * (r_max - r_min))
+                    : sphere_volume(r_max);
   const double height = r_max + static_cast<double>(n) * mean_volume / (0.2 * box_ * box_);
   // A grid of cells 2 r_max wide: an overlapping particle lies in a neighbouring cell.
   const double cell = 2.0 * r_max;
@@ -354,8 +359,7 @@ void Bed::compute_forces(double history_dt) {
         pairs_.force_on_i[k] = pairs_.torque_on_i[k] = pairs_.torque_on_j[k] = zero;
         continue;
       }
-      const auto g = sphere_sphere_geometry(P.position[i], P.radius[i], P.mass[i], image,
-                                            P.radius[j], P.mass[j]);
+      const auto g = pair_geometry(k);
       // Dashpots see the predicted end-of-step velocities, springs the half-step ones (as the
       // two-body integrator).
       const auto kinematics = contact_kinematics(g, P.predicted_velocity[i], P.predicted_spin[i],
@@ -372,8 +376,7 @@ void Bed::compute_forces(double history_dt) {
     for (std::size_t p = 0; p < n; ++p) {
       auto& state = wall_.state[p];
       if (base_wall_ && (state.in_contact || P.radius[p] - P.position[p].z() > -wall_range)) {
-        const auto g = sphere_wall_geometry(P.position[p], P.radius[p], P.mass[p], zero,
-                                            Vec3<double>::UnitZ().eval());
+        const auto g = wall_geometry(p);
         const auto kinematics =
             contact_kinematics(g, P.predicted_velocity[p], P.predicted_spin[p], zero, zero);
         const auto moved = contact_kinematics(g, P.velocity[p], P.spin[p], zero, zero);
@@ -390,6 +393,7 @@ void Bed::compute_forces(double history_dt) {
           P.position[p] + periodic_offset(indenter_centre_, P.position[p]);
       const double reach = P.radius[p] + indenter_radius_ + wall_range;
       if (!touch.in_contact && (image - indenter_centre_).squaredNorm() >= reach * reach) continue;
+      // The indenter is the parameter file's counterpart surface: the particle-wall model.
       auto g = sphere_sphere_geometry(image, P.radius[p], P.mass[p], indenter_centre_,
                                       indenter_radius_, P.mass[p]);
       g.effective_mass = P.mass[p];  // the indenter is rigid and of infinite mass
@@ -430,8 +434,8 @@ void Bed::compute_forces(double history_dt) {
 }
 
 // Velocity Verlet (Allen & Tildesley 1987) with the two-body integrator's treatment of the
-// velocity-dependent forces: dashpots see v(t) + dt/2 a(t) + dt/2 a(t) (the end-of-step predictor),
-// the springs advance by the half-step velocities that moved the particles.
+// velocity-dependent forces: dashpots see the end-of-step predictor v(t) + dt a(t), the springs
+// advance by the half-step velocities v(t) + dt/2 a(t) that moved the particles.
 void Bed::step() {
   auto& P = particles_;
   const std::size_t n = P.size();
@@ -483,33 +487,40 @@ Vec3<double> Bed::momentum() const {
   return total;
 }
 
+ContactGeometry<double> Bed::pair_geometry(std::size_t k) const {
+  const auto& P = particles_;
+  const std::uint32_t i = pairs_.i[k], j = pairs_.j[k];
+  return sphere_sphere_geometry(P.position[i], P.radius[i], P.mass[i],
+                                Vec3<double>(P.position[j] + pairs_.offset[k]), P.radius[j],
+                                P.mass[j]);
+}
+
+ContactGeometry<double> Bed::wall_geometry(std::size_t p) const {
+  const auto& P = particles_;
+  return sphere_wall_geometry(P.position[p], P.radius[p], P.mass[p], Vec3<double>::Zero().eval(),
+                              Vec3<double>::UnitZ().eval());
+}
+
 double Bed::largest_overlap_ratio() const {
   const auto& P = particles_;
   double largest = 0.0;
-  for (std::size_t k = 0; k < pairs_.size(); ++k) {
-    const std::uint32_t i = pairs_.i[k], j = pairs_.j[k];
-    const double distance = (P.position[i] - P.position[j] - pairs_.offset[k]).norm();
-    largest = std::max(largest, (P.radius[i] + P.radius[j] - distance) /
-                                    std::min(P.radius[i], P.radius[j]));
-  }
+  for (std::size_t k = 0; k < pairs_.size(); ++k)
+    largest = std::max(largest, pair_geometry(k).overlap /
+                                    std::min(P.radius[pairs_.i[k]], P.radius[pairs_.j[k]]));
   if (base_wall_)
     for (std::size_t p = 0; p < P.size(); ++p)
-      largest = std::max(largest, (P.radius[p] - P.position[p].z()) / P.radius[p]);
+      largest = std::max(largest, wall_geometry(p).overlap / P.radius[p]);
   return largest;
 }
 
 Bed::NeckStatistics Bed::neck_statistics() const {
-  const auto& P = particles_;
   const auto* plastic = std::get_if<LudingPlasticNormal<double>>(&pair_model_.normal);
   NeckStatistics out;
   double sum = 0.0, sum_squares = 0.0, plastic_sum = 0.0;
   std::size_t capped = 0;
   for (std::size_t k = 0; k < pairs_.size(); ++k) {
-    const std::uint32_t i = pairs_.i[k], j = pairs_.j[k];
     // The contact's own geometry: x = sqrt(r_bar delta) as the sinter law sees it.
-    const auto g = sphere_sphere_geometry(P.position[i], P.radius[i], P.mass[i],
-                                          Vec3<double>(P.position[j] + pairs_.offset[k]),
-                                          P.radius[j], P.mass[j]);
+    const auto g = pair_geometry(k);
     if (!(g.overlap > 0.0)) continue;
     const double neck = g.neck_radius();
     sum += neck;
@@ -529,17 +540,21 @@ Bed::NeckStatistics Bed::neck_statistics() const {
   return out;
 }
 
+std::vector<int> Bed::contacts_per_particle() const {
+  std::vector<int> contacts(particles_.size(), 0);
+  for (std::size_t k = 0; k < pairs_.size(); ++k)
+    if (pair_geometry(k).overlap > 0.0) {
+      ++contacts[pairs_.i[k]];
+      ++contacts[pairs_.j[k]];
+    }
+  return contacts;
+}
+
 double Bed::coordination_number() const {
   if (particles_.size() == 0) return 0.0;
-  const auto& P = particles_;
-  std::size_t contacts = 0;
-  for (std::size_t k = 0; k < pairs_.size(); ++k) {
-    const std::uint32_t i = pairs_.i[k], j = pairs_.j[k];
-    const double reach = P.radius[i] + P.radius[j];
-    if ((P.position[i] - P.position[j] - pairs_.offset[k]).squaredNorm() < reach * reach)
-      ++contacts;
-  }
-  return 2.0 * static_cast<double>(contacts) / static_cast<double>(P.size());
+  double sum = 0.0;
+  for (int c : contacts_per_particle()) sum += c;
+  return sum / static_cast<double>(particles_.size());
 }
 
 double Bed::layer_thickness() const {
@@ -599,43 +614,43 @@ void Bed::save_state(std::vector<char>& out) const {
   }
 }
 
-void Bed::load_state(const char*& cursor, const char* end) {
-  get(cursor, end, time_);
+void Bed::load_state(binary_io::Reader& in) {
+  get(in, time_);
   std::uint64_t count = 0;
-  get(cursor, end, count);
+  get(in, count);
   steps_ = count;
-  get(cursor, end, count);
+  get(in, count);
   rebuilds_ = count;
   StagePhysics physics;
-  get(cursor, end, physics);
+  get(in, physics);
   set_physics(physics);
   std::uint8_t flags = 0;
-  get(cursor, end, flags);
+  get(in, flags);
   base_wall_ = flags & 1u;
   indenter_ = flags & 2u;
-  get(cursor, end, indenter_radius_);
-  get(cursor, end, indenter_centre_);
-  get(cursor, end, indenter_velocity_);
+  get(in, indenter_radius_);
+  get(in, indenter_centre_);
+  get(in, indenter_velocity_);
   auto& P = particles_;
   for (auto* v : {&P.position, &P.velocity, &P.spin, &P.force, &P.torque, &P.predicted_velocity,
                   &P.predicted_spin})
-    get_vector(cursor, end, *v);
-  for (auto* v : {&P.radius, &P.mass, &P.inverse_mass, &P.inverse_inertia}) get_vector(cursor, end, *v);
-  get_vector(cursor, end, P.id);
-  get_vector(cursor, end, pairs_.i);
-  get_vector(cursor, end, pairs_.j);
-  get_vector(cursor, end, pairs_.offset);
-  get_vector(cursor, end, pairs_.state);
-  get_vector(cursor, end, pairs_.force_on_i);
-  get_vector(cursor, end, pairs_.torque_on_i);
-  get_vector(cursor, end, pairs_.torque_on_j);
-  get_vector(cursor, end, pairs_.first_entry);
-  get_vector(cursor, end, pairs_.entries);
-  get_vector(cursor, end, built_at_);
+    get_vector(in, *v);
+  for (auto* v : {&P.radius, &P.mass, &P.inverse_mass, &P.inverse_inertia}) get_vector(in, *v);
+  get_vector(in, P.id);
+  get_vector(in, pairs_.i);
+  get_vector(in, pairs_.j);
+  get_vector(in, pairs_.offset);
+  get_vector(in, pairs_.state);
+  get_vector(in, pairs_.force_on_i);
+  get_vector(in, pairs_.torque_on_i);
+  get_vector(in, pairs_.torque_on_j);
+  get_vector(in, pairs_.first_entry);
+  get_vector(in, pairs_.entries);
+  get_vector(in, built_at_);
   for (BodyContacts* body : {&wall_, &indenter_contacts_}) {
-    get_vector(cursor, end, body->state);
-    get_vector(cursor, end, body->force);
-    get_vector(cursor, end, body->torque);
+    get_vector(in, body->state);
+    get_vector(in, body->force);
+    get_vector(in, body->torque);
   }
   const std::size_t n = P.size();
   if (P.velocity.size() != n || wall_.state.size() != n || indenter_contacts_.state.size() != n ||

@@ -12,6 +12,20 @@
 
 namespace contactcal::dem::binary_io {
 
+// Where reading stands in a restart file's bytes, for the messages of a damaged file.
+struct Reader {
+  const char* begin;
+  const char* cursor;
+  const char* end;
+  void need(std::size_t bytes) const {
+    const auto left = static_cast<std::size_t>(end - cursor);
+    if (left < bytes)
+      throw InputError("restart file is truncated at byte " +
+                       std::to_string(cursor - begin) + ": expected " + std::to_string(bytes) +
+                       " more bytes, found " + std::to_string(left));
+  }
+};
+
 template <class T>
 void put(std::vector<char>& out, const T& value) {
   static_assert(std::is_trivially_copyable_v<T>);
@@ -19,18 +33,17 @@ void put(std::vector<char>& out, const T& value) {
   out.insert(out.end(), bytes, bytes + sizeof(T));
 }
 template <class T>
-void get(const char*& cursor, const char* end, T& value) {
+void get(Reader& in, T& value) {
   static_assert(std::is_trivially_copyable_v<T>);
-  if (end - cursor < static_cast<std::ptrdiff_t>(sizeof(T)))
-    throw InputError("restart file is truncated");
-  std::memcpy(&value, cursor, sizeof(T));
-  cursor += sizeof(T);
+  in.need(sizeof(T));
+  std::memcpy(&value, in.cursor, sizeof(T));
+  in.cursor += sizeof(T);
 }
 inline void put(std::vector<char>& out, const Vec3<double>& v) {
   for (int c = 0; c < 3; ++c) put(out, v[c]);
 }
-inline void get(const char*& cursor, const char* end, Vec3<double>& v) {
-  for (int c = 0; c < 3; ++c) get(cursor, end, v[c]);
+inline void get(Reader& in, Vec3<double>& v) {
+  for (int c = 0; c < 3; ++c) get(in, v[c]);
 }
 inline void put(std::vector<char>& out, const ContactState<double>& s) {
   put(out, s.plastic_overlap);
@@ -41,14 +54,14 @@ inline void put(std::vector<char>& out, const ContactState<double>& s) {
   put(out, static_cast<std::uint8_t>(s.virgin_tangential_loading | (s.sliding_yielded << 1) |
                                      (s.in_contact << 2)));
 }
-inline void get(const char*& cursor, const char* end, ContactState<double>& s) {
-  get(cursor, end, s.plastic_overlap);
-  get(cursor, end, s.max_overlap);
+inline void get(Reader& in, ContactState<double>& s) {
+  get(in, s.plastic_overlap);
+  get(in, s.max_overlap);
   for (auto* v : {&s.sliding_spring, &s.rolling_spring, &s.torsion_spring, &s.tangential_force,
                   &s.reversal_force})
-    get(cursor, end, *v);
+    get(in, *v);
   std::uint8_t flags = 0;
-  get(cursor, end, flags);
+  get(in, flags);
   s.virgin_tangential_loading = flags & 1u;
   s.sliding_yielded = flags & 2u;
   s.in_contact = flags & 4u;
@@ -59,24 +72,24 @@ void put_vector(std::vector<char>& out, const std::vector<T>& values) {
   for (const auto& v : values) put(out, v);
 }
 template <class T>
-void get_vector(const char*& cursor, const char* end, std::vector<T>& values) {
+void get_vector(Reader& in, std::vector<T>& values) {
   std::uint64_t size = 0;
-  get(cursor, end, size);
-  if (size > static_cast<std::uint64_t>(end - cursor)) throw InputError("restart file is truncated");
+  get(in, size);
+  in.need(static_cast<std::size_t>(size));  // every element takes at least a byte
   values.resize(size);
-  for (auto& v : values) get(cursor, end, v);
+  for (auto& v : values) get(in, v);
 }
 
 inline void put(std::vector<char>& out, const std::string& text) {
   put(out, static_cast<std::uint64_t>(text.size()));
   out.insert(out.end(), text.begin(), text.end());
 }
-inline void get(const char*& cursor, const char* end, std::string& text) {
+inline void get(Reader& in, std::string& text) {
   std::uint64_t size = 0;
-  get(cursor, end, size);
-  if (size > static_cast<std::uint64_t>(end - cursor)) throw InputError("restart file is truncated");
-  text.assign(cursor, size);
-  cursor += size;
+  get(in, size);
+  in.need(static_cast<std::size_t>(size));
+  text.assign(in.cursor, size);
+  in.cursor += size;
 }
 
 }  // namespace contactcal::dem::binary_io

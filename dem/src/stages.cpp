@@ -260,17 +260,7 @@ BedRunStatus run_bed(BedRun& run, const BedRunOptions& options) {
 void write_vtu(const std::filesystem::path& path, const Bed& bed) {
   const auto& P = bed.particles();
   const std::size_t n = P.size();
-  // Contacts per particle, for colouring.
-  std::vector<int> contacts(n, 0);
-  const auto& pairs = bed.pairs();
-  for (std::size_t k = 0; k < pairs.size(); ++k) {
-    const auto i = pairs.i[k], j = pairs.j[k];
-    const double reach = P.radius[i] + P.radius[j];
-    if ((P.position[i] - P.position[j] - pairs.offset[k]).squaredNorm() < reach * reach) {
-      ++contacts[i];
-      ++contacts[j];
-    }
-  }
+  const std::vector<int> contacts = bed.contacts_per_particle();
   std::ostringstream out;
   out << std::setprecision(9);
   out << "<?xml version=\"1.0\"?>\n<VTKFile type=\"UnstructuredGrid\" version=\"0.1\" "
@@ -344,45 +334,46 @@ BedRun read_restart(const std::filesystem::path& path) {
   std::ifstream file(path, std::ios::binary);
   if (!file) throw InputError(path.string() + ": cannot read the restart file");
   const std::string bytes((std::istreambuf_iterator<char>(file)), std::istreambuf_iterator<char>());
-  const char* cursor = bytes.data();
-  const char* end = bytes.data() + bytes.size();
-  if (bytes.size() < 8 || std::memcmp(cursor, kMagic, 8) != 0)
-    throw InputError(path.string() + ": not a contactcal bed restart file (expected the header "
-                                     "CCBEDRS1)");
-  cursor += 8;
+  Reader in{bytes.data(), bytes.data(), bytes.data() + bytes.size()};
+  if (bytes.size() < 8 || std::memcmp(in.cursor, kMagic, 8) != 0)
+    throw InputError(path.string() + ": not a contactcal bed restart file: expected the header "
+                     "CCBEDRS1, found \"" + bytes.substr(0, std::min<std::size_t>(8, bytes.size())) + "\"");
+  in.cursor += 8;
   try {
     std::string parameters_json;
-    get(cursor, end, parameters_json);
+    get(in, parameters_json);
     BedConfig config;
-    get(cursor, end, config);
+    get(in, config);
     std::uint64_t count = 0;
-    get(cursor, end, count);
+    get(in, count);
     if (count > 64) throw InputError("restart file is inconsistent (stage count)");
     std::vector<Stage> stages(count);
     for (auto& s : stages) {
-      get(cursor, end, s);
+      get(in, s);
       if (static_cast<std::size_t>(s) >= kStageNames.size())
         throw InputError("restart file is inconsistent (unknown stage)");
     }
     BedRun run(build_parameter_set(parse_parameter_json(parameters_json, path.string())), config,
                stages);
-    get(cursor, end, count);
+    get(in, count);
     run.current = count;
-    get(cursor, end, run.stage_started);
-    get(cursor, end, run.stage_start_time);
-    get(cursor, end, run.next_output_time);
-    get(cursor, end, run.next_snapshot_time);
-    get_vector(cursor, end, run.snapshot_times);
-    get(cursor, end, run.touch_height);
-    get(cursor, end, run.retracting);
-    get(cursor, end, count);
+    get(in, run.stage_started);
+    get(in, run.stage_start_time);
+    get(in, run.next_output_time);
+    get(in, run.next_snapshot_time);
+    get_vector(in, run.snapshot_times);
+    get(in, run.touch_height);
+    get(in, run.retracting);
+    get(in, count);
     if (count > 1000) throw InputError("restart file is inconsistent (note count)");
     run.notes.resize(count);
-    for (auto& note : run.notes) get(cursor, end, note);
+    for (auto& note : run.notes) get(in, note);
     for (Curve* curve : {&run.timeseries, &run.indentation})
-      for (auto& column : curve->columns) get_vector(cursor, end, column.values);
-    run.bed.load_state(cursor, end);
-    if (cursor != end) throw InputError("restart file has trailing bytes");
+      for (auto& column : curve->columns) get_vector(in, column.values);
+    run.bed.load_state(in);
+    if (in.cursor != in.end)
+      throw InputError("restart file has " + std::to_string(in.end - in.cursor) +
+                       " bytes after the end of the state");
     return run;
   } catch (const InputError& e) {
     throw InputError(path.string() + ": " + e.what());

@@ -23,6 +23,10 @@
 
 namespace contactcal::dem {
 
+namespace binary_io {
+struct Reader;
+}
+
 // Settings of a bed run (`calibrate bed --set bed.NAME=VALUE`), SI units.
 struct BedConfig {
   using Scalar = double;
@@ -183,6 +187,8 @@ class Bed {
   void insert_random();
   // Adds one particle (tests, tiling); its mass is scaled by mass_scale.
   void add_particle(const Vec3<double>& centre, double radius);
+  // Sets the velocity [m/s] and angular velocity [rad/s] of particle p (tests, prepared states).
+  void set_motion(std::size_t p, const Vec3<double>& velocity, const Vec3<double>& spin);
 
   void set_physics(const StagePhysics& physics);
   // Only the temperature changes (the cool stage's ramp): forces stay valid.
@@ -215,6 +221,10 @@ class Bed {
   };
   NeckStatistics neck_statistics() const;
   double coordination_number() const;  // 2 * (pair contacts) / N [1]
+  std::vector<int> contacts_per_particle() const;  // particle-particle contacts (overlap > 0)
+  // Geometry of pair k and of particle p with the base wall, as the contact law sees them.
+  ContactGeometry<double> pair_geometry(std::size_t k) const;
+  ContactGeometry<double> wall_geometry(std::size_t p) const;
   // Twice the mean centre height [m]: the thickness of a uniform layer.
   double layer_thickness() const;
   // Highest point at which a sphere of `radius` centred above (x, y) first touches a particle.
@@ -231,7 +241,7 @@ class Bed {
 
   // The whole dynamic state, for restart files (binary, platform-native doubles).
   void save_state(std::vector<char>& out) const;
-  void load_state(const char*& cursor, const char* end);
+  void load_state(binary_io::Reader& in);
 
  private:
   void rebuild_pairs();

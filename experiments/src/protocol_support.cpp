@@ -56,9 +56,9 @@ DissipationRates dissipation_rates(const TwoBodySystem<double>& system) {
 }
 
 void drive_flat_indenter(TwoBodySystem<double>& system, std::size_t indenter,
-                         const FlatIndenterDrive& drive, Curve& curve) {
+                         const FlatIndenterSettings& drive, Curve& curve) {
   const int loading_steps = 10;
-  const double dt = drive.travel / drive.speed / drive.steps;
+  const double dt = drive.travel / drive.speed / drive.step_count();
   const double loading_time = loading_steps * dt;
   auto& plane = system.planes()[indenter];
   plane.load = [=](double t) { return drive.normal_load * std::min(1.0, t / loading_time); };
@@ -78,7 +78,7 @@ void drive_flat_indenter(TwoBodySystem<double>& system, std::size_t indenter,
   const auto c_spin = curve.add_column("particle_spin_y", "rad/s");
   const double start_x = system.planes()[indenter].point.x();
   std::vector<double> slip(system.contacts().size(), 0.0);
-  for (int k = 0; k < drive.steps; ++k) {
+  for (int k = 0; k < drive.step_count(); ++k) {
     system.quasi_static_step();
     const auto& top = system.planes()[indenter];
     const auto rates = dissipation_rates(system);

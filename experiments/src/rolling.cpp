@@ -28,10 +28,7 @@ Curve simulate_rolling(const ParameterSet& substrate, const ParameterSet& indent
   Curve curve;
   curve.protocol = "rolling";
   curve.notes.push_back(std::string("time scaling: ") + std::string(kRollingScaling));
-  drive_flat_indenter(system, top,
-                      {config.normal_load, config.travel, config.speed, config.step_count(),
-                       config.averaging_fraction},
-                      curve);
+  drive_flat_indenter(system, top, config, curve);
   return curve;
 }
 

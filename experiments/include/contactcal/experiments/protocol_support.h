@@ -7,6 +7,7 @@
 #include <vector>
 
 #include "contactcal/contact/curve.h"
+#include "contactcal/experiments/flat_indenter_settings.h"
 #include "contactcal/experiments/integrator.h"
 
 namespace contactcal {
@@ -39,15 +40,8 @@ DissipationRates dissipation_rates(const TwoBodySystem<double>& system);
 // shares of it (dissipated power / speed), the particle's x and spin about y, and the accumulated
 // slip at every contact. Adds the results mean_lateral_force and mean_*_share over the central
 // `averaging_fraction` of the travel, and max_slip_ratio (largest contact slip / travel).
-struct FlatIndenterDrive {
-  double normal_load = 0.0;
-  double travel = 0.0;
-  double speed = 0.0;
-  int steps = 0;
-  double averaging_fraction = 0.5;
-};
 void drive_flat_indenter(TwoBodySystem<double>& system, std::size_t indenter,
-                         const FlatIndenterDrive& drive, Curve& curve);
+                         const FlatIndenterSettings& drive, Curve& curve);
 
 // Prescribed values take SI numbers; a protocol names the offending setting in its messages.
 std::string setting_name(const std::string& protocol, const std::string& name);

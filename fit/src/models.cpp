@@ -69,6 +69,15 @@ Series model_series(const std::string& label, double x0, double x1,
   return s;
 }
 
+// Solves a lateral-force-against-normal-load fit and starts its output with the data.
+FitOutput solve_against_load(FitProblem& problem, const Table& table, const TableColumn& load,
+                             const TableColumn& lateral, const FitSettings& settings) {
+  FitOutput out;
+  out.result = problem.solve(settings.options);
+  out.set_axes("normal_load", "N", "lateral_force", "N");
+  out.series.push_back(data_series(table.source, load, lateral));
+  return out;
+}
 
 FitOutput friction_line(const Table& table, const std::string& model, const std::string& mu_name,
                         const std::string& adhesion_name, const FitSettings& settings) {
@@ -84,10 +93,7 @@ FitOutput friction_line(const Table& table, const std::string& model, const std:
        kInfinity, "effective adhesion f_a (Eq. 11a / 14)"}};
   FitProblem problem(model, p, table.rows(), lateral.sigma);
   problem.add_points<2>(LineResidual{&load.values, &lateral.values});
-  FitOutput out;
-  out.result = problem.solve(settings.options);
-  out.set_axes("normal_load", "N", "lateral_force", "N");
-  out.series.push_back(data_series(table.source, load, lateral));
+  FitOutput out = solve_against_load(problem, table, load, lateral, settings);
   const double mu = out.result.values[0], fa = out.result.values[1];
   const double top = *std::max_element(load.values.begin(), load.values.end());
   out.series.push_back(model_series("mu (f_n + f_a)", 0.0, top,
@@ -121,12 +127,12 @@ FitOutput fit_rolling(const Table& table, const FitSettings& settings) {
   const double radius = table.metadata_number("particle_radius", "m");
   const double e_substrate = material_modulus(table, "substrate");
   const double e_indenter = material_modulus(table, "indenter");
+  // lambda = a: the mean Hertz contact radius of the substrate and indenter contacts at load f.
+  auto contact_radius = [&](double f) {
+    return 0.5 * (hertz_radius(f, radius, e_substrate) + hertz_radius(f, radius, e_indenter));
+  };
   RollingContactRadiusResidual residual{&load.values, &lateral.values, {}};
-  std::vector<double> scaled_load;
-  for (const double f : load.values) {
-    const double a = 0.5 * (hertz_radius(f, radius, e_substrate) + hertz_radius(f, radius, e_indenter));
-    residual.arm.push_back(a / radius);
-  }
+  for (const double f : load.values) residual.arm.push_back(contact_radius(f) / radius);
   const double largest_load = *std::max_element(load.values.begin(), load.values.end());
   // Starting values from the lambda = r line divided by the mean arm.
   const auto [intercept, slope] = line_fit(load.values, lateral.values);
@@ -141,19 +147,13 @@ FitOutput fit_rolling(const Table& table, const FitSettings& settings) {
        10.0 * largest_load, "rolling adhesion (Eq. 14)"}};
   FitProblem problem("rolling (lambda = a)", p, table.rows(), lateral.sigma);
   problem.add_points<2>(residual);
-  FitOutput out;
-  out.result = problem.solve(settings.options);
-  out.set_axes("normal_load", "N", "lateral_force", "N");
-  out.series.push_back(data_series(table.source, load, lateral));
+  FitOutput out = solve_against_load(problem, table, load, lateral, settings);
   const double mu = out.result.values[0], fa = out.result.values[1];
   const double top = *std::max_element(load.values.begin(), load.values.end());
   out.series.push_back(model_series("mu (a/r) (f_n + f_a)", top * 1e-3, top, [=](double f) {
-    const double a = 0.5 * (hertz_radius(f, radius, e_substrate) + hertz_radius(f, radius, e_indenter));
-    return a / radius * coulomb_line(mu, fa, f);
+    return contact_radius(f) / radius * coulomb_line(mu, fa, f);
   }));
-  const double a_low = 0.5 * (hertz_radius(load.values.front(), radius, e_substrate) +
-                              hertz_radius(load.values.front(), radius, e_indenter));
-  const double a_high = 0.5 * (hertz_radius(top, radius, e_substrate) + hertz_radius(top, radius, e_indenter));
+  const double a_low = contact_radius(load.values.front()), a_high = contact_radius(top);
   out.notes.push_back("lambda = a: mean Hertz contact radius of the substrate and indenter contacts "
                       "at the applied load, " + std::to_string(a_low * 1e9) + " nm to " +
                       std::to_string(a_high * 1e9) + " nm (E* = " +

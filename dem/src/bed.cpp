@@ -26,13 +26,17 @@ double BedConfig::box_side() const {
 }
 
 void BedConfig::check() const {
+  auto number = [](double v) { return detail::format_number(v); };
   if (!(particles >= 1.0) || particles != std::floor(particles) || particles > 4.0e9)
-    throw InputError("bed.particles: expected a whole number >= 1, got " + std::to_string(particles));
+    throw InputError("bed.particles: expected a whole number from 1 to 4e9, found " +
+                     number(particles));
   if (!(min_radius > 0.0) || !(max_radius >= min_radius))
-    throw InputError("bed.min_radius, bed.max_radius: expected 0 < min_radius <= max_radius");
+    throw InputError("bed.min_radius, bed.max_radius: expected 0 < min_radius <= max_radius, found " +
+                     number(min_radius) + " m and " + number(max_radius) + " m");
   if (threads != std::floor(threads) || threads < 0.0 || threads > 1024.0)
-    throw InputError("bed.threads: expected a whole number >= 0");
-  if (seed != std::floor(seed)) throw InputError("bed.seed: expected a whole number");
+    throw InputError("bed.threads: expected a whole number from 0 to 1024, found " + number(threads));
+  if (seed != std::floor(seed) || seed < 0.0)
+    throw InputError("bed.seed: expected a whole number >= 0, found " + number(seed));
 }
 
 void Particles::add(const Vec3<double>& centre, double r, double m) {
@@ -156,7 +160,9 @@ void Bed::insert_random() {
     }
     if (!placed)
       throw Error("bed: could not place particle " + std::to_string(p - first + 1) + " of " +
-                  std::to_string(n) + " without overlap");
+                  std::to_string(n) + " without overlap in 10000 tries (insertion region " +
+                  detail::format_number(box_ * 1e6) + " um x " + detail::format_number(box_ * 1e6) +
+                  " um x " + detail::format_number(height * 1e6) + " um)");
   }
 }
 
@@ -207,8 +213,10 @@ void Bed::rebuild_pairs() {
   const double cell = 2.0 * r_max + reach_margin;
   const int nx = static_cast<int>(box_ / cell);
   if (nx < 3)
-    throw InputError("bed: the box (" + std::to_string(box_ * 1e6) + " um) is smaller than three "
-                     "neighbour cells of " + std::to_string(cell * 1e6) + " um; use more particles");
+    throw InputError("bed: the box side " + detail::format_number(box_ * 1e6) +
+                     " um is smaller than three neighbour cells of " +
+                     detail::format_number(cell * 1e6) + " um; use more particles (bed.particles) "
+                     "or a larger bed.reference_box");
   const double wx = box_ / nx;
   const int nz = n ? static_cast<int>((z_high - z_low) / cell) + 1 : 1;
   const std::size_t cells = static_cast<std::size_t>(nx) * nx * nz;

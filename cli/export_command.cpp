@@ -1,10 +1,11 @@
-// calibrate export --params P.json --to json|lammps [-o FILE] [--strict] [--deck impact]
+// calibrate export --params P.json --to json|lammps [-o FILE] [--strict] [--deck impact|bed]
 #include <iostream>
 #include <memory>
 
 #include "commands.h"
 #include "contactcal/data/export.h"
 #include "contactcal/data/parameter_file.h"
+#include "contactcal/dem/bed.h"
 #include "contactcal/experiments/impact.h"
 #include "settings_help.h"
 
@@ -30,20 +31,53 @@ void add_export_command(CLI::App& app, Action& action) {
                 "refuse (exit 2) instead of warning when the target cannot express a slot");
   sub->add_option("--deck", options->deck,
                   "lammps: a runnable input deck of a protocol instead of the coefficient lines "
-                  "(impact; its settings with --set protocol.NAME=VALUE)");
-  sub->add_option("--set", options->sets, "override: protocol.NAME=VALUE, SLOT.NAME=VALUE (SI)");
+                  "(impact: settings --set protocol.NAME=VALUE; bed: the deposit stage of "
+                  "calibrate bed, same particles, settings --set bed.NAME=VALUE, run for "
+                  "bed.deposit_time_limit)");
+  sub->add_option("--set", options->sets,
+                  "override: protocol.NAME=VALUE, bed.NAME=VALUE, SLOT.NAME=VALUE (SI)");
   sub->footer("Every conversion is in docs/export.md. What the target cannot express is named "
               "in a warning with the substitute used; --strict refuses instead.");
   sub->callback([options, &action]() {
     action = [options]() {
-      std::vector<std::string> overrides;
-      const NamedValues settings = protocol_settings<ImpactConfig>(options->sets, overrides);
+      std::vector<std::string> rest, overrides;
+      const NamedValues bed_settings = protocol_settings<dem::BedConfig>(options->sets, rest, "bed.");
+      const NamedValues settings = protocol_settings<ImpactConfig>(rest, overrides);
       const ParameterSet parameters = read_parameter_file(options->params, overrides);
       const ExportTarget target = export_target(options->target);
       ExportResult result;
       if (!options->deck.empty()) {
-        if (options->deck != "impact" || target != ExportTarget::lammps)
-          throw InputError("--deck " + options->deck + ": only --deck impact with --to lammps");
+        if ((options->deck != "impact" && options->deck != "bed") || target != ExportTarget::lammps)
+          throw InputError("--deck " + options->deck +
+                           ": expected --deck impact or --deck bed, with --to lammps");
+        if (options->deck == "bed") {
+          // The particles calibrate bed inserts (same seed), at the start of its deposit stage.
+          const dem::BedConfig config = configure<dem::BedConfig>(bed_settings, "bed");
+          dem::Bed bed(parameters, config);
+          bed.insert_random();
+          BedDeckSetup setup;
+          setup.box_side = bed.box_side();
+          setup.centres = bed.particles().position;
+          setup.radii = bed.particles().radius;
+          double top = 0.0;
+          for (std::size_t p = 0; p < setup.radii.size(); ++p)
+            top = std::max(top, setup.centres[p].z() + setup.radii[p]);
+          setup.height = 1.5 * top;
+          setup.density = config.mass_scale * parameters.particle.density;
+          setup.gravity = config.deposit_acceleration;
+          setup.drag_rate = config.background_damping;
+          setup.time_step = bed.time_step();
+          setup.steps = std::lround(config.deposit_time_limit / bed.time_step());
+          setup.skin = bed.skin();
+          result = lammps_bed_deck(parameters, setup, options->strict);
+          result.warnings.push_back(
+              "deck bed: the deposit stage only, adhesion off as in calibrate bed; it runs for "
+              "bed.deposit_time_limit = " + detail::format_number(config.deposit_time_limit) +
+              " s (calibrate bed stops earlier once settled)");
+          for (const auto& w : result.warnings) std::cerr << "calibrate: warning: " << w << "\n";
+          emit(result.text, options->output);
+          return 0;
+        }
         const ImpactConfig config = configure<ImpactConfig>(settings, "protocol");
         if (config.target != ImpactTarget::wall)
           throw InputError("--deck impact: protocol.target must be wall for the LAMMPS deck");

@@ -202,7 +202,7 @@ TEST(Bed, SinteredBedShrinksAndIndentsStiffer) {
     }
   // A free contact closes by delta_* = r/6 at the plateau, a vertical strain of about
   // delta_* / (2 r) = 8% for a column of contacts; the bed shrinks sideways only where it can, so
-  // at least 5% is asked (measured: 14%, adhesion switched on at the start of sintering adds to it).
+  // at least 5% is asked (measured: 14%; adhesion switched on at the start of sintering adds to it).
   EXPECT_LT(at_end, at_start - 0.05 * at_start) << "less than 5% shrinkage";
   std::cout << "layer thickness: " << at_start << " m at the start of sintering, " << at_end
             << " m at the end\n";
@@ -212,7 +212,8 @@ TEST(Bed, SinteredBedShrinksAndIndentsStiffer) {
 
   // Fig. 13-14 trend: the sintered layer resists the indenter more. Measured as the work of the
   // loading branch (integral of force over depth up to the turning point), which averages over
-  // the force jumps of single particles; the sintered bed must need at least 20% more.
+  // the force jumps of single particles; the sintered bed must need at least 20% more (measured:
+  // 3.5x).
   auto loading_work = [](const Curve& c) {
     const auto& d = c.column("depth").values;
     const auto& f = c.column("force").values;

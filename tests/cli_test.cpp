@@ -2,6 +2,7 @@
 #include <gtest/gtest.h>
 
 #include <array>
+#include <cmath>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
@@ -262,3 +263,69 @@ TEST(Cli, DocsParameterTableIsTheModelsCommandOutput) {
 }
 
 }  // namespace
+
+namespace {
+
+// The layer thickness at the end of a bed time series [m] (column layer_thickness[m]).
+double final_thickness(const std::string& csv) {
+  std::ifstream in(csv);
+  std::string line, last;
+  int column = -1;
+  while (std::getline(in, line)) {
+    if (line.empty() || line[0] == '#') continue;
+    if (column < 0) {
+      std::stringstream header(line);
+      std::string name;
+      for (int c = 0; std::getline(header, name, ','); ++c)
+        if (name == "layer_thickness[m]") column = c;
+      continue;
+    }
+    last = line;
+  }
+  std::stringstream row(last);
+  std::string cell;
+  for (int c = 0; std::getline(row, cell, ','); ++c)
+    if (c == column) return std::stod(cell);
+  return std::nan("");
+}
+
+}  // namespace
+
+TEST(Cli, ExportedBedDeckDepositsLikeTheBedOnOneAndTwoMpiRanks) {
+  if (std::system("command -v lmp > /dev/null 2>&1") != 0)
+    GTEST_SKIP() << "lmp (Debian package lammps) is not installed";
+  const std::string dir = scratch_dir() + "/bed_deck";
+  std::filesystem::remove_all(dir);
+  std::filesystem::create_directories(dir);
+  // 200 particles of the chapter's bed, deposited for 8 s (settled: rms speed ~1e-8 m/s).
+  const std::string settings = " --set bed.particles=200 --set bed.deposit_time_limit=8s";
+  const CommandResult deck = calibrate("export --params " + std::string(CONTACTCAL_SOURCE_DIR) +
+                                       "/data/sets/params/polystyrene_sinter.json --to lammps "
+                                       "--deck bed" + settings + " -o " + dir + "/deck.in");
+  ASSERT_EQ(deck.code, 0) << deck.output;
+  const CommandResult ours = calibrate("bed --stage deposit" + settings +
+                                       " --set bed.settle_speed=1e-15 --set bed.threads=1 -o " +
+                                       dir + "/ours");
+  ASSERT_EQ(ours.code, 0) << ours.output;
+  const double thickness = final_thickness(dir + "/ours/timeseries.csv");
+  ASSERT_GT(thickness, 0.0);
+
+  auto run_lammps = [&](const std::string& launcher) {
+    std::filesystem::remove(dir + "/bed_result.txt");
+    const std::string command = "cd " + dir + " && " + launcher +
+                                "lmp -in deck.in -log none -screen none > lammps.out 2>&1";
+    EXPECT_EQ(std::system(command.c_str()), 0) << command;
+    std::ifstream result(dir + "/bed_result.txt");
+    double particles = 0.0, lammps_thickness = 0.0;
+    result >> particles >> lammps_thickness;
+    EXPECT_EQ(particles, 200.0) << launcher;
+    // The issue: the settled layer within 5% of calibrate bed's (measured: 1.1%; the packings
+    // differ in detail because the two codes' round-off differs from the first collision on).
+    EXPECT_NEAR(lammps_thickness / thickness, 1.0, 0.05)
+        << launcher << ": LAMMPS " << lammps_thickness << " m, contactcal " << thickness << " m";
+  };
+  run_lammps("");
+  if (std::system("command -v mpirun > /dev/null 2>&1") != 0)
+    GTEST_SKIP() << "mpirun (Debian package openmpi-bin) is not installed: 2-rank run skipped";
+  run_lammps("mpirun --allow-run-as-root --oversubscribe -np 2 ");
+}

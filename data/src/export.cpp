@@ -4,6 +4,7 @@
 #include <cmath>
 #include <iomanip>
 #include <sstream>
+#include <numbers>
 
 #include "contactcal/contact/error.h"
 #include "contactcal/data/parameter_file.h"
@@ -192,6 +193,70 @@ ExportResult lammps_impact_deck(const ParameterSet& parameters, double normal_sp
       << "fix track all print 1 \"${fz} ${vx} ${vz} ${wy} ${wz}\" file impact_history.txt "
       << "screen no title \"# fz[N] vx[m/s] vz[m/s] omega_y[rad/s] omega_z[rad/s]\"\n"
       << "run " << steps << "\n";
+  ExportResult r;
+  r.text = out.str();
+  r.warnings = c.warnings;
+  return r;
+}
+
+ExportResult lammps_bed_deck(const ParameterSet& parameters, const BedDeckSetup& bed, bool strict) {
+  Collector c{strict, {}};
+  const std::size_t n = bed.radii.size();
+  if (n == 0 || bed.centres.size() != n) throw InputError("lammps bed deck: no particles");
+  double mean_radius = 0.0;
+  for (double r : bed.radii) mean_radius += r / static_cast<double>(n);
+  const double r_min = *std::min_element(bed.radii.begin(), bed.radii.end());
+  const double r_max = *std::max_element(bed.radii.begin(), bed.radii.end());
+  // fix viscous applies -gamma v with one gamma per atom type: the radii are binned into types
+  // whose gamma is drag_rate times the bin's mean mass (mass ~ r^3 varies by < 1% within a bin).
+  const int types = r_max > r_min ? 16 : 1;
+  auto type_of = [&](double r) {
+    return types == 1 ? 1
+                      : 1 + std::min(types - 1, static_cast<int>((r - r_min) / (r_max - r_min) * types));
+  };
+  std::vector<double> bin_mass(types, 0.0);
+  std::vector<int> bin_count(types, 0);
+  for (double r : bed.radii) {
+    bin_mass[type_of(r) - 1] += bed.density * 4.0 / 3.0 * std::numbers::pi * r * r * r;
+    ++bin_count[type_of(r) - 1];
+  }
+  for (int t = 0; t < types; ++t)
+    if (bin_count[t] > 0) bin_mass[t] /= bin_count[t];
+  const double reference_mass = *std::max_element(bin_mass.begin(), bin_mass.end());
+
+  const ContactModel<double> pair = parameters.particle_particle();
+  const ContactModel<double> wall = parameters.particle_wall();
+  std::ostringstream out;
+  out << "# contactcal bed, deposit stage, for LAMMPS (" << n << " particles; SI units)\n"
+      << "# masses carry the bed's mass scale (density " << number(bed.density) << " kg/m^3)\n"
+      << "units si\natom_style sphere\natom_modify map array\nboundary p p f\nnewton off\n"
+      << "comm_modify vel yes\n"
+      << "region box block 0 " << number(bed.box_side) << " 0 " << number(bed.box_side) << " 0 "
+      << number(bed.height) << "\ncreate_box " << types << " box\n";
+  for (std::size_t p = 0; p < n; ++p)
+    out << "create_atoms " << type_of(bed.radii[p]) << " single " << number(bed.centres[p].x())
+        << " " << number(bed.centres[p].y()) << " " << number(bed.centres[p].z()) << " units box\n";
+  for (std::size_t p = 0; p < n; ++p)
+    out << "set atom " << p + 1 << " diameter " << number(2.0 * bed.radii[p]) << " density "
+        << number(bed.density) << "\n";
+  out << "pair_style granular\npair_coeff * * " << lammps_model(pair, 0.5 * mean_radius, c) << "\n"
+      << "fix base all wall/gran granular " << lammps_model(wall, mean_radius, c)
+      << " zplane 0.0 NULL\n"
+      << "neighbor " << number(bed.skin) << " bin\nneigh_modify delay 0 every 1 check yes\n"
+      << "fix move all nve/sphere\n"
+      << "fix weight all gravity " << number(bed.gravity) << " vector 0 0 -1\n";
+  if (bed.drag_rate > 0.0) {
+    out << "fix drag all viscous " << number(bed.drag_rate * reference_mass);
+    for (int t = 0; t < types; ++t)
+      if (bin_count[t] > 0) out << " scale " << t + 1 << " " << number(bin_mass[t] / reference_mass);
+    out << "\n";
+  }
+  out << "timestep " << number(bed.time_step) << "\nthermo 10000\nrun " << bed.steps << "\n"
+      << "# layer thickness: twice the mean centre height (as calibrate bed)\n"
+      << "compute height all property/atom z\ncompute mean_height all reduce ave c_height\n"
+      << "variable particles equal count(all)\nvariable thickness equal 2*c_mean_height\n"
+      << "thermo_style custom step v_particles v_thickness\nrun 0\n"
+      << "print \"${particles} ${thickness}\" file bed_result.txt screen no\n";
   ExportResult r;
   r.text = out.str();
   r.warnings = c.warnings;

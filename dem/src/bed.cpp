@@ -420,10 +420,10 @@ void Bed::compute_forces(double history_dt) {
     for (std::size_t p = 0; p < n; ++p) {
       Vec3<double> force = P.mass[p] * gravity + wall_.force[p] + indenter_contacts_.force[p];
       Vec3<double> torque = wall_.torque[p] + indenter_contacts_.torque[p];
-      if (drag > 0.0) {
-        force -= (drag * P.mass[p]) * P.predicted_velocity[p];
-        torque -= (drag / P.inverse_inertia[p]) * P.predicted_spin[p];
-      }
+      // Drag on the translation only, as LAMMPS's fix viscous: a drag on the spin as well keeps
+      // the particles from rolling into place and leaves the deposited layer about 6% thicker
+      // (measured against the exported LAMMPS deck: 16.4 um against 15.5 um for 200 particles).
+      if (drag > 0.0) force -= (drag * P.mass[p]) * P.predicted_velocity[p];
       for (std::uint32_t e = pairs_.first_entry[p]; e < pairs_.first_entry[p + 1]; ++e) {
         const std::uint32_t entry = pairs_.entries[e], k = entry >> 1;
         if (entry & 1u) {

@@ -36,6 +36,26 @@ ExportResult lammps_impact_deck(const ParameterSet& parameters, double normal_sp
                                 double tangential_speed, double spin, double spin_normal,
                                 double steps_per_collision, bool strict);
 
+// The particle layer of `calibrate bed` at insertion, for the LAMMPS deposit deck.
+struct BedDeckSetup {
+  double box_side = 0.0;  // [m], periodic in x and y
+  double height = 0.0;    // [m], top of the simulation box (the base wall is z = 0)
+  std::vector<Vec3<double>> centres;  // [m]
+  std::vector<double> radii;          // [m]
+  double density = 0.0;               // [kg/m^3], with the bed's mass scale
+  double gravity = 0.0;               // [m/s^2] along -z
+  double drag_rate = 0.0;             // [1/s]: drag force -m drag_rate v
+  double time_step = 0.0;             // [s]
+  long steps = 0;
+  double skin = 0.0;  // [m] neighbour skin
+};
+
+// A runnable LAMMPS deck of the bed's deposit stage: the same particles, contact law (pair
+// granular for the pairs, fix wall/gran granular for the base), gravity, drag and time step. At the
+// end it writes bed_result.txt with the particle count and the layer thickness (twice the mean
+// centre height, as `calibrate bed`). Runs on any number of MPI ranks.
+ExportResult lammps_bed_deck(const ParameterSet& parameters, const BedDeckSetup& bed, bool strict);
+
 // LAMMPS's Tsuji damping takes a restitution e and turns it into alpha with a polynomial fit
 // (pair granular docs); contactcal solves alpha(e) exactly. The restitution to give LAMMPS so that
 // its alpha equals `alpha`.

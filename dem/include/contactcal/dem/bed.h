@@ -88,7 +88,8 @@ struct BedConfig {
                           "settling acceleration of the deposit stage (adhesion off)", 1e-4,
                           kPositive},
             self.deposit_acceleration);
-    visitor(ParameterInfo{"background_damping", "1/s", "drag rate of the deposit stage only", 20,
+    visitor(ParameterInfo{"background_damping", "1/s",
+                          "drag rate of the deposit stage only (force -m rate v, no drag on spin)", 20,
                           kNonNegative},
             self.background_damping);
     visitor(ParameterInfo{"settle_speed", "m/s",
@@ -230,6 +231,7 @@ class Bed {
   // Highest point at which a sphere of `radius` centred above (x, y) first touches a particle.
   double first_touch_height(double x, double y, double radius) const;
   double box_side() const { return box_; }
+  double skin() const { return skin_; }  // [m] Verlet skin of the pair list
 
   const Particles& particles() const { return particles_; }
   const PairList& pairs() const { return pairs_; }

@@ -1,4 +1,4 @@
-// calibrate export --params P.json --to json|lammps [-o FILE] [--strict] [--deck impact|bed]
+// calibrate export --params P.json --to json|lammps|mercurydpm [-o FILE] [--strict] [--deck impact|bed]
 #include <iostream>
 #include <memory>
 
@@ -25,7 +25,7 @@ void add_export_command(CLI::App& app, Action& action) {
   sub->add_option("--params", options->params, "parameter file (JSON, SI units)")
       ->required()
       ->check(CLI::ExistingFile);
-  sub->add_option("--to", options->target, "json or lammps")->required();
+  sub->add_option("--to", options->target, "json, lammps or mercurydpm")->required();
   sub->add_option("-o,--output", options->output, "file to write (default: standard output)");
   sub->add_flag("--strict", options->strict,
                 "refuse (exit 2) instead of warning when the target cannot express a slot");

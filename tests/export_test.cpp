@@ -142,5 +142,75 @@ TEST(LammpsImpact, RollingResistanceAndTwistingMatchSimulateWithinOnePercent) {
   EXPECT_LT(ours.result("rebound_spin_normal").value, 0.98 * config.spin_normal);
 }
 
+// ---- MercuryDPM -------------------------------------------------------------------------------
+
+std::string golden(const std::string& name) {
+  std::ifstream in(std::string(CONTACTCAL_SOURCE_DIR) + "/tests/golden/" + name);
+  std::stringstream text;
+  text << in.rdbuf();
+  return text.str();
+}
+
+ParameterSet bed_file(const std::vector<std::string>& overrides = {}) {
+  return read_parameter_file(
+      std::string(CONTACTCAL_SOURCE_DIR) + "/data/sets/params/polystyrene_sinter.json", overrides);
+}
+
+TEST(MercuryDpmExport, FragmentsMatchTheGoldenFiles) {
+  // The golden files were written by this exporter and checked by hand against MercuryDPM's
+  // Kernel/Species headers (class and setter names) and its Sinter and Friction interactions
+  // (conventions); any change to the fragments must be looked at and the files rewritten.
+  const struct {
+    const char* golden;
+    ParameterSet parameters;
+  } cases[] = {
+      {"mercurydpm_polystyrene_sinter.cpp.txt", bed_file()},
+      {"mercurydpm_colloid_probe_plastic.cpp.txt",
+       read_parameter_file(std::string(CONTACTCAL_SOURCE_DIR) +
+                           "/data/sets/params/colloid_probe_plastic.json")},
+      {"mercurydpm_polystyrene_rolling_torsion.cpp.txt",
+       bed_file({"sinter.model=none", "rolling.model=linear", "rolling.stiffness=87.8",
+                 "rolling.mu=0.01", "rolling.damping=1e-3", "torsion.model=linear",
+                 "torsion.stiffness=50", "torsion.mu=0.02"})},
+  };
+  for (const auto& c : cases) {
+    const ExportResult r = export_parameters(c.parameters, ExportTarget::mercurydpm, false);
+    EXPECT_EQ(r.text, golden(c.golden)) << c.golden;
+  }
+}
+
+TEST(MercuryDpmExport, ConventionsAreConverted) {
+  const ExportResult sinter = export_parameters(bed_file(), ExportTarget::mercurydpm, false);
+  // CONSTANT_RATE: d(delta_p)/dt = 2 f_ep rate / a with f_a = a D, against Eq. 13 (n = 1)
+  // f_ep r_bar / (f_a tau), r_bar = D: a = f_a / D (D = r = 1.5 um for the pair: 1.2 N/m, 3 um for
+  // the wall: 0.6 N/m) and rate = 1 / (2 tau) = 1 / 1332 s.
+  EXPECT_NE(sinter.text.find("particle.setSinterAdhesion(1.2)"), std::string::npos) << sinter.text;
+  EXPECT_NE(sinter.text.find("wallContact->setSinterAdhesion(0.6)"), std::string::npos);
+  EXPECT_NE(sinter.text.find("setSinterRate(0.0007507507508)"), std::string::npos);
+  // delta_* = phi D: 0.25 um / 1.5 um for the pair.
+  EXPECT_NE(sinter.text.find("setPlasticParameters(307.2, 3072, 0.0, 0.1666666667)"),
+            std::string::npos);
+  // Rolling: MercuryDPM's velocity and arm use D = 2 R*, so k / 4 and mu / 2 give our torque.
+  const ExportResult rolling = export_parameters(
+      bed_file({"sinter.model=none", "rolling.model=linear", "rolling.stiffness=80", "rolling.mu=0.01"}),
+      ExportTarget::mercurydpm, false);
+  EXPECT_NE(rolling.text.find("setRollingStiffness(20)"), std::string::npos) << rolling.text;
+  EXPECT_NE(rolling.text.find("setRollingFrictionCoefficient(0.005)"), std::string::npos);
+  // What MercuryDPM cannot express is named; --strict refuses.
+  bool named = false;
+  for (const auto& w : sinter.warnings) named = named || w.find("friction limits with adhesion") != std::string::npos;
+  EXPECT_TRUE(named);
+  EXPECT_THROW(export_parameters(bed_file(), ExportTarget::mercurydpm, true), InputError);
+  // Not mapped yet: refused with the slot named, never approximated.
+  try {
+    export_parameters(read_parameter_file(std::string(CONTACTCAL_SOURCE_DIR) +
+                                          "/data/sets/params/glass_sphere_on_si_rolling.json"),
+                      ExportTarget::mercurydpm, false);
+    FAIL() << "hertz exported";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("normal.hertz"), std::string::npos) << e.what();
+  }
+}
+
 }  // namespace
 }  // namespace contactcal

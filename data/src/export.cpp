@@ -121,12 +121,187 @@ std::string lammps_model(const ContactModel<double>& m, double reduced_radius, C
   return out.str();
 }
 
+// ---- MercuryDPM ---------------------------------------------------------------------------------
+
+// The MercuryDPM species class of a contact model (Kernel/Species/*.h): normal, friction and
+// adhesion parts, or the sinter species.
+std::string mercury_species(const ContactModel<double>& m) {
+  if (m.sinter.index() != 0) return "SinterFrictionSpecies";
+  std::string name = std::holds_alternative<LinearNormal<double>>(m.normal) ? "LinearViscoelastic"
+                                                                             : "LinearPlasticViscoelastic";
+  const bool torques = m.rolling.index() != 0 || m.torsion.index() != 0;
+  if (torques) name += "Friction";
+  else if (m.sliding.index() != 0) name += "SlidingFriction";
+  if (m.adhesion.index() != 0) name += "ReversibleAdhesive";
+  return name + "Species";
+}
+
+// Refuses what this exporter does not map (yet), naming the slot.
+void check_mercury_supported(const ContactModel<double>& m) {
+  auto refuse = [](const std::string& what) {
+    throw InputError("--to mercurydpm: " + what + " is not exported to MercuryDPM yet; use "
+                     "--to json or --to lammps (docs/export.md)");
+  };
+  if (std::holds_alternative<HertzNormal<double>>(m.normal)) refuse("normal.hertz");
+  if (!std::holds_alternative<NoSliding<double>>(m.sliding) &&
+      !std::holds_alternative<LinearSliding<double>>(m.sliding))
+    refuse("sliding." + std::string(model_name_of(m.sliding)));
+  if (!std::holds_alternative<NoAdhesion<double>>(m.adhesion) &&
+      !std::holds_alternative<LinearReversibleAdhesion<double>>(m.adhesion))
+    refuse("adhesion." + std::string(model_name_of(m.adhesion)));
+  if (m.sinter.index() != 0 && m.adhesion.index() == 0)
+    throw InputError("--to mercurydpm: the sinter species needs an adhesion (its rate divides by "
+                     "the sinter adhesion): set adhesion.model=linear_reversible");
+}
+
+// The setter calls of one contact, on `var` (an object or a pointer, per `call`), with the
+// conventions converted: MercuryDPM's rolling and torsion use the diameter D = 2 R* for the
+// relative velocity and the lever arm, so its spring, dashpot and force are ours times 2 and 1/2,
+// giving k = k^ro / 4, gamma = gamma^ro / 4 and mu = mu^ro / 2 for the same torque (our lambda = R*).
+void mercury_setters(std::ostringstream& out, const std::string& call, const ContactModel<double>& m,
+                     double reduced_radius, Collector& c) {
+  const double diameter = 2.0 * reduced_radius;  // MercuryDPM's effective diameter D = 2 r_eff
+  auto set = [&](const std::string& setter, const std::string& args, const std::string& comment) {
+    out << "    " << call << setter << "(" << args << ");  // " << comment << "\n";
+  };
+  if (const auto* linear = std::get_if<LinearNormal<double>>(&m.normal)) {
+    set("setStiffness", number(linear->stiffness), "k^n [N/m]");
+    set("setDissipation", number(linear->damping), "gamma^n [N s/m]");
+  } else {
+    const auto& plastic = std::get<LudingPlasticNormal<double>>(m.normal);
+    if (plastic.psi != 1.0)
+      c.cannot("normal.luding_plastic psi = " + number(plastic.psi) + ": MercuryDPM's stiffness is "
+               "linear in the overlap (psi = 1); substitute psi = 1");
+    double phi = plastic.delta_max / diameter;
+    if (m.sinter.index() != 0) {
+      // SinterNormalSpecies: delta_* = phi D caps delta_p, k2 = k1 (1 + (k2max/k1 - 1) delta_p /
+      // delta_*), our chapter form with psi = 1; its loading branch takes k2 from the overlap.
+      if (plastic.form == PlasticForm::luding2008) {
+        c.cannot("normal.luding_plastic form luding2008: MercuryDPM's sinter species caps the "
+                 "plastic overlap at phi D; substitute: delta_* = delta_max (1 - k1/k_max)");
+        phi *= 1.0 - plastic.k1 / plastic.k_max;
+      } else {
+        c.cannot("normal.luding_plastic form chapter: MercuryDPM's sinter species takes k2 from "
+                 "the overlap on loading, so plastic deformation starts at once (ours is elastic "
+                 "up to delta_y = k1 delta_* / (k_max - k1)); the unloading branch and the cap "
+                 "delta_* are the same");
+      }
+    } else if (plastic.form == PlasticForm::chapter) {
+      // LinearPlasticViscoelastic is Luding 2008: k2 from the maximum overlap, reaching k2max at
+      // delta_max* = k2max / (k2max - k1) phi D, where delta_p = phi D: the same plateau delta_*.
+      c.cannot("normal.luding_plastic form chapter: MercuryDPM's LinearPlasticViscoelastic is the "
+               "Luding 2008 form (plastic from the first loading); substitute: the same k1, k_max "
+               "and plastic cap delta_* (phi = delta_* / D)");
+    } else {
+      // luding2008: our delta_max is the maximum overlap delta_max* of k2max.
+      phi *= (plastic.k_max - plastic.k1) / plastic.k_max;
+    }
+    set("setPlasticParameters",
+        number(plastic.k1) + ", " + number(plastic.k_max) + ", 0.0, " + number(phi),
+        "k1 [N/m], k2max [N/m], kc = 0 [N/m] (adhesion is its own slot), phi = delta_*/D [1], D = " +
+            number(diameter) + " m");
+    set("setDissipation", number(plastic.damping), "gamma^n [N s/m]");
+  }
+  if (const auto* power = std::get_if<PowerLawSinter<double>>(&m.sinter)) {
+    if (power->n != 1.0)
+      c.cannot("sinter.power_law n = " + number(power->n) + ": MercuryDPM's CONSTANT_RATE sinter "
+               "law is viscous (n = 1); substitute n = 1 with the same tau");
+  }
+  if (m.sinter.index() != 0) {
+    double tau = 0.0;
+    if (const auto* power = std::get_if<PowerLawSinter<double>>(&m.sinter)) tau = power->tau;
+    if (const auto* wlf = std::get_if<WlfPowerLawSinter<double>>(&m.sinter)) {
+      c.cannot("sinter.power_law_wlf: MercuryDPM's sinter rate does not follow temperature; "
+               "substitute: tau at the reference temperature");
+      tau = wlf->tau_ref;
+    }
+    const auto& adhesion = std::get<LinearReversibleAdhesion<double>>(m.adhesion);
+    c.cannot("adhesion.linear_reversible with sintering: MercuryDPM's sinter adhesion acts only in "
+             "contact (no tensile tail k_c)");
+    // Eq. 13 (n = 1): d(delta_p)/dt = f_ep r_bar / (f_a tau) with r_bar = D; MercuryDPM's
+    // CONSTANT_RATE: 2 f_ep rate / a with f_a = a D, so a = f_a / D and rate = 1 / (2 tau).
+    set("setSinterType", "SINTERTYPE::CONSTANT_RATE", "Eq. 13 with n = 1");
+    set("setSinterAdhesion", number(adhesion.f_pull / diameter), "f_a / D [N/m], f_a = " +
+                                                                  number(adhesion.f_pull) + " N");
+    set("setSinterRate", number(0.5 / tau), "1 / (2 tau) [1/s], tau = " + number(tau) + " s");
+  } else if (const auto* adhesion = std::get_if<LinearReversibleAdhesion<double>>(&m.adhesion)) {
+    set("setAdhesionForceMax", number(adhesion->f_pull), "f_pull [N] (Eq. 9)");
+    set("setAdhesionStiffness", number(adhesion->k_c), "k_c [N/m], tensile tail");
+  }
+  if (m.adhesion.index() != 0 && (m.sliding.index() != 0 || m.rolling.index() != 0 ||
+                                  m.torsion.index() != 0))
+    c.cannot("friction limits with adhesion: MercuryDPM's Coulomb limits use |f_n| without the "
+             "adhesion, ours f_n + f_a (Eq. 11); its limits are lower by mu f_a");
+  if (const auto* sliding = std::get_if<LinearSliding<double>>(&m.sliding)) {
+    set("setSlidingStiffness", number(sliding->stiffness), "k^l [N/m]");
+    set("setSlidingDissipation", number(sliding->damping), "gamma^l [N s/m]");
+    set("setSlidingFrictionCoefficient", number(sliding->mu), "mu^l [1]");
+  }
+  if (const auto* rolling = std::get_if<LinearRolling<double>>(&m.rolling)) {
+    if (rolling->lambda != LengthScale::radius) {
+      c.cannot("rolling.linear with lambda = contact_radius: MercuryDPM's rolling arm is D; not "
+               "exported");
+    } else {
+      set("setRollingStiffness", number(rolling->stiffness / 4.0), "k^ro / 4 [N/m]");
+      set("setRollingDissipation", number(rolling->damping / 4.0), "gamma^ro / 4 [N s/m]");
+      set("setRollingFrictionCoefficient", number(rolling->mu / 2.0), "mu^ro / 2 [1]");
+    }
+  }
+  if (const auto* torsion = std::get_if<LinearTorsion<double>>(&m.torsion)) {
+    if (torsion->lambda != LengthScale::radius) {
+      c.cannot("torsion.linear with lambda = contact_radius: MercuryDPM's torsion arm is D; not "
+               "exported");
+    } else {
+      set("setTorsionStiffness", number(torsion->stiffness / 4.0), "k^to / 4 [N/m]");
+      set("setTorsionDissipation", number(torsion->damping / 4.0), "gamma^to / 4 [N s/m]");
+      set("setTorsionFrictionCoefficient", number(torsion->mu / 2.0), "mu^to / 2 [1]");
+    }
+  }
+}
+
+ExportResult mercurydpm_fragment(const ParameterSet& parameters, bool strict) {
+  Collector c{strict, {}};
+  const ContactModel<double> pair = parameters.particle_particle();
+  const ContactModel<double> wall = parameters.particle_wall();
+  check_mercury_supported(pair);
+  const std::string species = mercury_species(pair);
+  const double r = parameters.particle.radius;
+  std::ostringstream out;
+  out << "// contactcal export for MercuryDPM (targeted: MercuryDPM master as of 2023, Kernel/Species;\n"
+      << "// SI units). The particle-particle contact is the species, the particle-wall contact its\n"
+      << "// mixed species with the walls' species. Stiffness and dissipation are set directly:\n"
+      << "// setCollisionTimeAndRestitutionCoefficient and setStiffnessAndRestitutionCoefficient would\n"
+      << "// reset k2max to k1, and setSinterForceAndTime / setParhamiMcKeeping set values the sinter\n"
+      << "// interaction does not read. Mass scaling (calibrate bed) is not included: scale the density.\n"
+      << "//\n"
+      << "// Use in setupInitialConditions(): auto species = addContactcalSpecies(speciesHandler);\n"
+      << "//   particle->setSpecies(species.first); wall->setSpecies(species.second);\n"
+      << "#include <utility>\n#include \"Species/" << species << ".h\"\n\n"
+      << "inline std::pair<ParticleSpecies*, ParticleSpecies*> addContactcalSpecies("
+         "SpeciesHandler& speciesHandler) {\n"
+      << "    " << species << " particle;\n"
+      << "    particle.setDensity(" << number(parameters.particle.density) << ");  // [kg/m^3]\n"
+      << "    // particle-particle: r = " << number(r) << " m, R* = " << number(0.5 * r) << " m\n";
+  mercury_setters(out, "particle.", pair, 0.5 * r, c);
+  out << "    auto* particleSpecies = speciesHandler.copyAndAddObject(particle);\n"
+      << "    auto* wallSpecies = speciesHandler.copyAndAddObject(particle);\n"
+      << "    auto* wallContact = speciesHandler.getMixedObject(particleSpecies, wallSpecies);\n"
+      << "    // particle-wall: R* = r = " << number(r) << " m\n";
+  mercury_setters(out, "wallContact->", wall, r, c);
+  out << "    return {particleSpecies, wallSpecies};\n}\n";
+  ExportResult result;
+  result.text = out.str();
+  result.warnings = c.warnings;
+  return result;
+}
+
 }  // namespace
 
 ExportTarget export_target(const std::string& name) {
   if (name == "json") return ExportTarget::json;
   if (name == "lammps") return ExportTarget::lammps;
-  throw InputError("--to " + name + ": expected json or lammps (liggghts and mercurydpm are not "
+  if (name == "mercurydpm") return ExportTarget::mercurydpm;
+  throw InputError("--to " + name + ": expected json, lammps or mercurydpm (liggghts is not "
                    "implemented yet)");
 }
 
@@ -146,6 +321,7 @@ ExportResult export_parameters(const ParameterSet& parameters, ExportTarget targ
     result.text = parameter_set_to_json(parameters);
     return result;
   }
+  if (target == ExportTarget::mercurydpm) return mercurydpm_fragment(parameters, strict);
   Collector c{strict, {}};
   const ContactModel<double> wall = parameters.particle_wall();
   const ContactModel<double> pair = parameters.particle_particle();

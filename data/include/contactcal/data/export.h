@@ -2,6 +2,7 @@
 //
 //   ExportResult r = export_parameters(parameters, ExportTarget::lammps, /*strict=*/false);
 //   // r.text: the pair_coeff and fix wall/gran lines; r.warnings: what the target cannot express
+//   // (ExportTarget::mercurydpm: a C++ function building the matching species)
 //
 // Conventions are converted so that the same contact gives the same force (the mapping is in
 // docs/export.md). What a target cannot express is never approximated silently: each such slot
@@ -15,7 +16,7 @@
 
 namespace contactcal {
 
-enum class ExportTarget { json, lammps };
+enum class ExportTarget { json, lammps, mercurydpm };
 
 struct ExportResult {
   std::string text;

@@ -4,7 +4,7 @@
 // and with the full chapter law. With --lammps DIR it also writes the 2178-particle bed as a
 // LAMMPS data file and an input deck of the same linear physics (bench/bed_vs_lammps.sh runs it).
 //
-//   bed_bench SETTLED_RESTART [--lammps DIR] [--quick]
+//   bed_bench SETTLED_RESTART [--lammps DIR] [--quick] [--only LAW:COPIES:THREADS]
 #include <chrono>
 #include <cmath>
 #include <filesystem>
@@ -134,10 +134,12 @@ int main(int argc, char** argv) {
   }
   std::filesystem::path lammps;
   bool quick = false;
+  std::string only;  // e.g. linear:1:1 (law:copies:threads), for perf stat of one case
   for (int a = 2; a < argc; ++a) {
     const std::string arg = argv[a];
     if (arg == "--lammps" && a + 1 < argc) lammps = argv[++a];
     else if (arg == "--quick") quick = true;
+    else if (arg == "--only" && a + 1 < argc) only = argv[++a];
   }
   try {
     const BedRun settled = read_restart(argv[1]);
@@ -154,9 +156,12 @@ int main(int argc, char** argv) {
     for (const Case& k : {Case{"linear", 1, 1}, Case{"linear", 2, 2}, Case{"linear", 8, 1},
                           Case{"full", 1, 1}, Case{"full", 8, 1}}) {
       for (int threads : {1, 2}) {
+        const int copies = k.nx * k.nx * k.nz;
+        if (!only.empty() && only != std::string(k.law) + ":" + std::to_string(copies) + ":" +
+                                          std::to_string(threads))
+          continue;
         const ParameterSet law = std::string(k.law) == "linear" ? linear_law() : full_law();
         Bed bed = tiled(settled.bed, law, k.nx, k.nz, threads);
-        const int copies = k.nx * k.nx * k.nz;
         const int steps = std::max(20, base_steps / copies);
         const Rate rate = measure(bed, steps);
         if (std::string(k.law) == "linear" && copies == 1 && threads == 1)

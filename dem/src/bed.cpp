@@ -355,24 +355,32 @@ void Bed::compute_forces(double history_dt) {
   const std::size_t pair_count = pairs_.size();
   const Vec3<double> zero = Vec3<double>::Zero();
 
+  hot_.resize(n);
 #pragma omp parallel num_threads(threads_)
   {
+    // What the pair loop reads of a particle, packed in one record: a neighbour then costs two or
+    // three cache lines instead of one per array.
+#pragma omp for schedule(static)
+    for (std::size_t p = 0; p < n; ++p)
+      hot_[p] = {P.position[p], P.predicted_velocity[p], P.predicted_spin[p], P.velocity[p],
+                 P.spin[p],     P.radius[p],             P.mass[p]};
 #pragma omp for schedule(static)
     for (std::size_t k = 0; k < pair_count; ++k) {
-      const std::uint32_t i = pairs_.i[k], j = pairs_.j[k];
+      const HotBody& a = hot_[pairs_.i[k]];
+      const HotBody& b = hot_[pairs_.j[k]];
       ContactState<double>& state = pairs_.state[k];
-      const Vec3<double> image = P.position[j] + pairs_.offset[k];
-      const double reach = P.radius[i] + P.radius[j] + pair_range;
-      if (!state.in_contact && (P.position[i] - image).squaredNorm() >= reach * reach) {
+      const Vec3<double> image = b.position + pairs_.offset[k];
+      const double reach = a.radius + b.radius + pair_range;
+      if (!state.in_contact && (a.position - image).squaredNorm() >= reach * reach) {
         pairs_.force_on_i[k] = pairs_.torque_on_i[k] = pairs_.torque_on_j[k] = zero;
         continue;
       }
-      const auto g = pair_geometry(k);
+      const auto g = sphere_sphere_geometry(a.position, a.radius, a.mass, image, b.radius, b.mass);
       // Dashpots see the predicted end-of-step velocities, springs the half-step ones (as the
       // two-body integrator).
-      const auto kinematics = contact_kinematics(g, P.predicted_velocity[i], P.predicted_spin[i],
-                                                 P.predicted_velocity[j], P.predicted_spin[j]);
-      const auto moved = contact_kinematics(g, P.velocity[i], P.spin[i], P.velocity[j], P.spin[j]);
+      const auto kinematics = contact_kinematics(g, a.predicted_velocity, a.predicted_spin,
+                                                 b.predicted_velocity, b.predicted_spin);
+      const auto moved = contact_kinematics(g, a.velocity, a.spin, b.velocity, b.spin);
       const auto f = pair_law_.evaluate(g, kinematics, state, history_dt, temperature, &moved);
       pairs_.force_on_i[k] = f.force_on_i;
       pairs_.torque_on_i[k] = f.torque_on_i;

@@ -266,6 +266,12 @@ class Bed {
   std::size_t rebuilds_ = 0, steps_ = 0;
 
   Particles particles_;
+  // A per-step copy of what the pair loop reads of each particle (see compute_forces).
+  struct HotBody {
+    Vec3<double> position, predicted_velocity, predicted_spin, velocity, spin;
+    double radius, mass;
+  };
+  std::vector<HotBody> hot_;
   PairList pairs_;
   std::vector<Vec3<double>> built_at_;  // positions at the last rebuild
   BodyContacts wall_, indenter_contacts_;

@@ -1,4 +1,4 @@
-// calibrate export --params P.json --to json|lammps|mercurydpm [-o FILE] [--strict] [--deck impact|bed]
+// calibrate export --params P.json --to json|lammps|liggghts|mercurydpm [-o FILE] [--strict] [--deck impact|bed]
 #include <iostream>
 #include <memory>
 
@@ -25,7 +25,7 @@ void add_export_command(CLI::App& app, Action& action) {
   sub->add_option("--params", options->params, "parameter file (JSON, SI units)")
       ->required()
       ->check(CLI::ExistingFile);
-  sub->add_option("--to", options->target, "json, lammps or mercurydpm")->required();
+  sub->add_option("--to", options->target, "json, lammps, liggghts or mercurydpm")->required();
   sub->add_option("-o,--output", options->output, "file to write (default: standard output)");
   sub->add_flag("--strict", options->strict,
                 "refuse (exit 2) instead of warning when the target cannot express a slot");
@@ -47,9 +47,12 @@ void add_export_command(CLI::App& app, Action& action) {
       const ExportTarget target = export_target(options->target);
       ExportResult result;
       if (!options->deck.empty()) {
-        if ((options->deck != "impact" && options->deck != "bed") || target != ExportTarget::lammps)
+        const bool engine = target == ExportTarget::lammps || target == ExportTarget::liggghts;
+        if ((options->deck != "impact" && options->deck != "bed") || !engine ||
+            (options->deck == "bed" && target != ExportTarget::lammps))
           throw InputError("--deck " + options->deck +
-                           ": expected --deck impact or --deck bed, with --to lammps");
+                           ": expected --deck impact (--to lammps or liggghts) or --deck bed "
+                           "(--to lammps)");
         if (options->deck == "bed") {
           // The particles calibrate bed inserts (same seed), at the start of its deposit stage.
           const dem::BedConfig config = configure<dem::BedConfig>(bed_settings, "bed");
@@ -81,9 +84,9 @@ void add_export_command(CLI::App& app, Action& action) {
         const ImpactConfig config = configure<ImpactConfig>(settings, "protocol");
         if (config.target != ImpactTarget::wall)
           throw InputError("--deck impact: protocol.target must be wall for the LAMMPS deck");
-        result = lammps_impact_deck(parameters, config.normal_speed, config.tangential_speed,
-                                    config.spin, config.spin_normal, config.steps_per_collision,
-                                    options->strict);
+        const auto deck = target == ExportTarget::lammps ? lammps_impact_deck : liggghts_impact_deck;
+        result = deck(parameters, config.normal_speed, config.tangential_speed, config.spin,
+                      config.spin_normal, config.steps_per_collision, options->strict);
       } else {
         result = export_parameters(parameters, target, options->strict);
       }

@@ -61,19 +61,21 @@ struct Rebound {
   double max_force, vx, vz, spin, spin_normal;
 };
 
-// Runs the exported impact deck with Debian's lmp; false if lmp is not installed.
-bool run_lammps(const ParameterSet& p, const ImpactConfig& c, Rebound& out) {
-  if (std::system("command -v lmp > /dev/null 2>&1") != 0) return false;
+// Runs the exported impact deck with Debian's lmp (or liggghts); false if it is not installed.
+bool run_lammps(const ParameterSet& p, const ImpactConfig& c, Rebound& out,
+                const std::string& engine = "lmp") {
+  if (std::system(("command -v " + engine + " > /dev/null 2>&1").c_str()) != 0) return false;
   // One directory per test process: ctest runs the LAMMPS cases in parallel.
   const auto dir = std::filesystem::path(::testing::TempDir()) /
-                   ("contactcal_lammps_" + std::to_string(::getpid()));
+                   ("contactcal_" + engine + "_" + std::to_string(::getpid()));
   std::filesystem::remove_all(dir);
   std::filesystem::create_directories(dir);
-  const ExportResult deck =
-      lammps_impact_deck(p, c.normal_speed, c.tangential_speed, c.spin, c.spin_normal,
-                         c.steps_per_collision, true);
+  const auto make_deck = engine == "lmp" ? lammps_impact_deck : liggghts_impact_deck;
+  const ExportResult deck = make_deck(p, c.normal_speed, c.tangential_speed, c.spin, c.spin_normal,
+                                      c.steps_per_collision, true);
   std::ofstream(dir / "in.impact") << deck.text;
-  const std::string command = "cd " + dir.string() + " && lmp -in in.impact -log none -screen none";
+  const std::string command =
+      "cd " + dir.string() + " && " + engine + " -in in.impact -log none -screen none";
   EXPECT_EQ(std::system(command.c_str()), 0) << command;
   std::ifstream history(dir / "impact_history.txt");
   std::string line;
@@ -117,6 +119,51 @@ TEST_P(LammpsImpact, ExportedDeckMatchesSimulateWithinOnePercent) {
 }
 
 INSTANTIATE_TEST_SUITE_P(NormalAndOblique, LammpsImpact, ::testing::Values(false, true));
+
+class LiggghtsImpact : public ::testing::TestWithParam<bool> {};
+
+TEST_P(LiggghtsImpact, ExportedDeckMatchesSimulateWithinOnePercent) {
+  // Issue 6, "the same for LIGGGHTS where its models allow": Hertz with the Tsuji dashpot mapped
+  // onto LIGGGHTS's restitution (|beta| = alpha / sqrt(5)) and Mindlin sliding (tangential
+  // history, no tangential damping), at t_c/200. Oblique without initial spin: LIGGGHTS 3.8
+  // cannot set one; friction spins the particle up.
+  const ParameterSet p = bundled("glass_sphere_on_si_hertz.json");
+  ImpactConfig config = testing::with_defaults<ImpactConfig>();
+  config.steps_per_collision = 200;
+  if (GetParam()) config.tangential_speed = 0.1;
+  Rebound liggghts;
+  if (!run_lammps(p, config, liggghts, "liggghts"))
+    GTEST_SKIP() << "liggghts (Debian package liggghts) is not installed";
+  const Curve ours = simulate_impact(p, config);
+  EXPECT_NEAR(liggghts.max_force / ours.result("max_normal_force").value, 1.0, 0.01);
+  EXPECT_NEAR(liggghts.vz / (ours.result("normal_restitution").value * config.normal_speed), 1.0,
+              0.01);
+  if (GetParam()) {
+    EXPECT_NEAR(liggghts.vx / ours.result("rebound_tangential_velocity").value, 1.0, 0.01);
+    EXPECT_NEAR(liggghts.spin / ours.result("rebound_spin").value, 1.0, 0.01);
+    EXPECT_GT(ours.result("rebound_spin").value, 1000.0) << "friction did not act";
+  }
+}
+
+INSTANTIATE_TEST_SUITE_P(NormalAndOblique, LiggghtsImpact, ::testing::Values(false, true));
+
+TEST(LiggghtsExport, WhatLiggghtsCannotExpressIsNamed) {
+  const ExportResult r = export_parameters(bundled("glass_sphere_on_si_rolling.json"),
+                                           ExportTarget::liggghts, false);
+  auto named = [&](const std::string& slot) {
+    for (const auto& w : r.warnings)
+      if (w.rfind(slot, 0) == 0) return true;
+    return false;
+  };
+  EXPECT_TRUE(named("adhesion.linear_reversible"));
+  EXPECT_TRUE(named("rolling.linear"));
+  EXPECT_TRUE(named("torsion.linear"));
+  EXPECT_THROW(export_parameters(bundled("glass_sphere_on_si_rolling.json"), ExportTarget::liggghts,
+                                 true),
+               InputError);
+  EXPECT_THROW(export_parameters(bundled("polystyrene_sinter.json"), ExportTarget::liggghts, false),
+               InputError);  // luding_plastic: not mapped, refused
+}
 
 TEST(LammpsImpact, RollingResistanceAndTwistingMatchSimulateWithinOnePercent) {
   // Issue 6: rolling with rolling resistance and twisting. An oblique impact with spin about y

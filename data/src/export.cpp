@@ -295,14 +295,138 @@ ExportResult mercurydpm_fragment(const ParameterSet& parameters, bool strict) {
   return result;
 }
 
+// ---- LIGGGHTS ----------------------------------------------------------------------------------
+
+// LIGGGHTS's hertz damping |gamma_n| = 2 sqrt(5/6) |beta| sqrt(2 E* a m), beta = ln e /
+// sqrt(ln^2 e + pi^2) (LIGGGHTS normal_model_hertz), against Tsuji's alpha sqrt((4/3) E* a m):
+// equal for |beta| = alpha / sqrt(5), i.e. e = exp(-pi |beta| / sqrt(1 - beta^2)).
+double liggghts_restitution_for(double alpha) {
+  const double beta = alpha / std::sqrt(5.0);
+  if (!(beta < 1.0)) return 0.0;
+  return std::exp(-std::numbers::pi * beta / std::sqrt(1.0 - beta * beta));
+}
+
+// The pair style and material tables of LIGGGHTS for a particle (type 1) and a wall (type 2):
+// fills `models` with the gran model words and `tables` with the fix property/global lines.
+void liggghts_model(const ParameterSet& p, std::string& models, std::string& tables, Collector& c) {
+  const ContactModel<double> pair = p.particle_particle();
+  const ContactModel<double> wall = p.particle_wall();
+  const auto* hertz_pair = std::get_if<HertzNormal<double>>(&pair.normal);
+  const auto* hertz_wall = std::get_if<HertzNormal<double>>(&wall.normal);
+  if (!hertz_pair || !hertz_wall)
+    throw InputError("--to liggghts: normal." + std::string(model_name_of(pair.normal)) +
+                     " is not exported to LIGGGHTS yet (only hertz); use --to lammps or --to json");
+  // LIGGGHTS takes E and nu per atom type and forms E* and G* itself, as resolve() does: an E*
+  // set explicitly in the file cannot be expressed.
+  const double pair_modulus = effective_modulus(p.particle.material, p.particle.material);
+  const double wall_modulus = effective_modulus(p.particle.material, p.surface);
+  if (std::abs(hertz_pair->effective_modulus / pair_modulus - 1.0) > 1e-9 ||
+      std::abs(hertz_wall->effective_modulus / wall_modulus - 1.0) > 1e-9)
+    c.cannot("normal.hertz effective_modulus: LIGGGHTS derives E* from the materials' E and nu; "
+             "substitute: the materials' E* (" + number(pair_modulus) + " Pa pair, " +
+             number(wall_modulus) + " Pa wall)");
+  std::string tangential = "tangential no_history";
+  double mu_pair = 0.0, mu_wall = 0.0;
+  if (const auto* mindlin = std::get_if<MindlinSliding<double>>(&pair.sliding)) {
+    // tangential history with the hertz model: k_t = 8 G* a on the total displacement, our Eq. 12.
+    tangential = "tangential history";
+    mu_pair = mindlin->mu;
+    mu_wall = std::get<MindlinSliding<double>>(wall.sliding).mu;
+    if (mindlin->damping != 0.0)
+      c.cannot("sliding.mindlin damping: LIGGGHTS's tangential damping follows the normal "
+               "restitution; substitute: none (tangential_damping off)");
+  } else if (pair.sliding.index() != 0) {
+    c.cannot("sliding." + std::string(model_name_of(pair.sliding)) + ": LIGGGHTS's hertz model "
+             "has the Mindlin stiffness 8 G* a; substitute: tangential history (Mindlin)");
+    tangential = "tangential history";
+  }
+  if (pair.adhesion.index() != 0)
+    c.cannot("adhesion." + std::string(model_name_of(pair.adhesion)) + ": LIGGGHTS's cohesion "
+             "models (sjkr, easo) differ from Eq. 9; not exported");
+  if (pair.rolling.index() != 0)
+    c.cannot("rolling.linear: LIGGGHTS's rolling_friction epsd2 derives its stiffness from k_n "
+             "and cdt has no spring; not exported");
+  if (pair.torsion.index() != 0)
+    c.cannot("torsion.linear: LIGGGHTS has no torsion resistance; not exported");
+  if (pair.sinter.index() != 0) c.cannot("sinter: LIGGGHTS has no sinter law; not exported");
+  models = "model hertz " + tangential + " tangential_damping off";
+  auto e_of = [](const HertzNormal<double>& h) {
+    return h.tsuji_alpha > 0.0 ? liggghts_restitution_for(h.tsuji_alpha) : 1.0;
+  };
+  std::ostringstream t;
+  t << "fix m1 all property/global youngsModulus peratomtype "
+    << number(p.particle.material.youngs_modulus) << " " << number(p.surface.youngs_modulus) << "\n"
+    << "fix m2 all property/global poissonsRatio peratomtype "
+    << number(p.particle.material.poisson_ratio) << " " << number(p.surface.poisson_ratio) << "\n"
+    << "# restitution such that LIGGGHTS's hertz damping equals the Tsuji dashpot (docs/export.md)\n"
+    << "fix m3 all property/global coefficientRestitution peratomtypepair 2 " << number(e_of(*hertz_pair))
+    << " " << number(e_of(*hertz_wall)) << " " << number(e_of(*hertz_wall)) << " 1\n"
+    << "fix m4 all property/global coefficientFriction peratomtypepair 2 " << number(mu_pair) << " "
+    << number(mu_wall) << " " << number(mu_wall) << " 0\n";
+  tables = t.str();
+}
+
 }  // namespace
+
+ExportResult liggghts_impact_deck(const ParameterSet& parameters, double normal_speed,
+                                  double tangential_speed, double spin, double spin_normal,
+                                  double steps_per_collision, bool strict) {
+  if (spin != 0.0 || spin_normal != 0.0)
+    throw InputError("--deck impact --to liggghts: LIGGGHTS 3.8's set command cannot give an atom "
+                     "a spin; set protocol.spin = 0 and protocol.spin_normal = 0 (the tangential "
+                     "speed still spins the particle up through friction)");
+  Collector c{strict, {}};
+  std::string models, tables;
+  liggghts_model(parameters, models, tables, c);
+  // fix wall/gran wants the model keywords after the primitive.
+  const auto keywords_at = models.find(" tangential_damping");
+  const std::string wall_models = models.substr(0, keywords_at);
+  const std::string wall_keywords = models.substr(keywords_at);
+  const ContactModel<double> wall = parameters.particle_wall();
+  const double radius = parameters.particle.radius;
+  const double tc = wall.collision_time(parameters.particle.mass(), radius, normal_speed);
+  const double dt = tc / steps_per_collision;
+  const double start = 1.001 * radius;
+  const long steps = std::lround(std::ceil((start - radius) / normal_speed / dt + 3.0 * steps_per_collision));
+  std::ostringstream out;
+  out << "# contactcal impact protocol for LIGGGHTS: a particle (type 1) dropped on the wall z = 0 "
+         "(type 2)\n"
+      << "atom_style granular\natom_modify map array\nboundary p p f\nnewton off\n"
+      << "communicate single vel yes\nunits si\n"
+      << "# LIGGGHTS refuses E > 1 GPa in SI units unless told that the particles are hard\n"
+      << "hard_particles yes\n"
+      << "region box block " << number(-4 * radius) << " " << number(4 * radius) << " "
+      << number(-4 * radius) << " " << number(4 * radius) << " 0 " << number(8 * radius)
+      << " units box\ncreate_box 2 box\n"
+      << "neighbor " << number(0.1 * radius) << " bin\nneigh_modify delay 0\n" << tables
+      << "pair_style gran " << models << "\npair_coeff * *\n"
+      << "timestep " << number(dt) << "\n"
+      << "fix wall all wall/gran " << wall_models << " primitive type 2 zplane 0.0"
+      << wall_keywords << "\n"
+      << "create_atoms 1 single 0 0 " << number(start) << " units box\n"
+      << "set atom 1 diameter " << number(2 * radius) << " density "
+      << number(parameters.particle.density) << "\n"
+      << "velocity all set " << number(tangential_speed) << " 0 " << number(-normal_speed)
+      << " units box\n"
+      << "fix move all nve/sphere\n"
+      << "variable fz equal fz[1]\nvariable vx equal vx[1]\nvariable vz equal vz[1]\n"
+      << "compute spin all property/atom omegay omegaz\nvariable wy equal c_spin[1][1]\n"
+      << "variable wz equal c_spin[1][2]\nthermo 0\n"
+      << "fix track all print 1 \"${fz} ${vx} ${vz} ${wy} ${wz}\" file impact_history.txt "
+      << "screen no title \"# fz[N] vx[m/s] vz[m/s] omega_y[rad/s] omega_z[rad/s]\"\n"
+      << "run " << steps << "\n";
+  ExportResult r;
+  r.text = out.str();
+  r.warnings = c.warnings;
+  return r;
+}
 
 ExportTarget export_target(const std::string& name) {
   if (name == "json") return ExportTarget::json;
   if (name == "lammps") return ExportTarget::lammps;
   if (name == "mercurydpm") return ExportTarget::mercurydpm;
-  throw InputError("--to " + name + ": expected json, lammps or mercurydpm (liggghts is not "
-                   "implemented yet)");
+  if (name == "liggghts") return ExportTarget::liggghts;
+  throw InputError("--to " + name + ": expected json, lammps, liggghts or mercurydpm");
 }
 
 double lammps_tsuji_restitution_for(double alpha) {
@@ -322,6 +446,19 @@ ExportResult export_parameters(const ParameterSet& parameters, ExportTarget targ
     return result;
   }
   if (target == ExportTarget::mercurydpm) return mercurydpm_fragment(parameters, strict);
+  if (target == ExportTarget::liggghts) {
+    Collector c{strict, {}};
+    std::string models, tables;
+    liggghts_model(parameters, models, tables, c);
+    result.text = "# contactcal export for LIGGGHTS 3.8 (units si, atom_style granular; atom type 1 "
+                  "the particles, type 2 the walls)\nhard_particles yes\n" + tables + "pair_style gran " + models +
+                  "\npair_coeff * *\n# the wall: the primitive comes before the model keywords\n"
+                  "fix wall all wall/gran " + models.substr(0, models.find(" tangential_damping")) +
+                  " primitive type 2 zplane 0.0" +
+                  models.substr(models.find(" tangential_damping")) + "\n";
+    result.warnings = c.warnings;
+    return result;
+  }
   Collector c{strict, {}};
   const ContactModel<double> wall = parameters.particle_wall();
   const ContactModel<double> pair = parameters.particle_particle();

@@ -16,7 +16,7 @@
 
 namespace contactcal {
 
-enum class ExportTarget { json, lammps, mercurydpm };
+enum class ExportTarget { json, lammps, liggghts, mercurydpm };
 
 struct ExportResult {
   std::string text;
@@ -56,6 +56,12 @@ struct BedDeckSetup {
 // end it writes bed_result.txt with the particle count and the layer thickness (twice the mean
 // centre height, as `calibrate bed`). Runs on any number of MPI ranks.
 ExportResult lammps_bed_deck(const ParameterSet& parameters, const BedDeckSetup& bed, bool strict);
+
+// The impact deck for LIGGGHTS 3.8 (Debian's `liggghts`): the same protocol and output file as
+// lammps_impact_deck; hertz normal law only.
+ExportResult liggghts_impact_deck(const ParameterSet& parameters, double normal_speed,
+                                  double tangential_speed, double spin, double spin_normal,
+                                  double steps_per_collision, bool strict);
 
 // LAMMPS's Tsuji damping takes a restitution e and turns it into alpha with a polynomial fit
 // (pair granular docs); contactcal solves alpha(e) exactly. The restitution to give LAMMPS so that

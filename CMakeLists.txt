@@ -33,6 +33,13 @@ add_subdirectory(contact)
 add_subdirectory(experiments)
 add_subdirectory(data)
 add_subdirectory(fit)
+
+option(CONTACTCAL_FUZZ "Build the libFuzzer targets only (clang; scripts/fuzz.sh)" OFF)
+if(CONTACTCAL_FUZZ)
+  add_subdirectory(fuzz)
+  return()
+endif()
+
 add_subdirectory(dem)
 add_subdirectory(cli)
 add_subdirectory(tools)

@@ -53,13 +53,17 @@ Campaign read_campaign(const std::filesystem::path& path) {
   if (!in) throw InputError(path.string() + ": cannot open the campaign file");
   std::stringstream text;
   text << in.rdbuf();
+  return parse_campaign(text.str(), path);
+}
+
+Campaign parse_campaign(const std::string& text, const std::filesystem::path& path) {
   json root;
   try {
-    root = json::parse(text.str());
+    root = json::parse(text);
   } catch (const json::parse_error& e) {
     std::string message = e.what();
     if (auto p = message.find("syntax error"); p != std::string::npos) message = message.substr(p);
-    throw InputError(path.string() + ": " + text_position(text.str(), e.byte > 0 ? e.byte - 1 : 0) +
+    throw InputError(path.string() + ": " + text_position(text, e.byte > 0 ? e.byte - 1 : 0) +
                      ": not valid JSON: " + message);
   }
   const std::string where = path.string();

@@ -48,6 +48,8 @@ struct Campaign {
 };
 
 Campaign read_campaign(const std::filesystem::path& path);
+// The same from the file's text; `path` names it in messages and anchors relative file names.
+Campaign parse_campaign(const std::string& text, const std::filesystem::path& path);
 
 struct CampaignSummary {
   std::vector<std::pair<CampaignFit, FitOutput>> fits;

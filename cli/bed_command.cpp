@@ -166,10 +166,11 @@ void add_bed_command(CLI::App& app, Action& action) {
       } else {
         dem::BedConfig config = configure<dem::BedConfig>(settings, "bed");
         if (options->particles > 0.0) config.particles = options->particles;
+        config.check();
+        const auto stages = dem::parse_stages(options->stages);
         const std::string params = options->params.empty() ? default_parameters() : options->params;
         std::cerr << "calibrate bed: parameters from " << params << "\n";
-        run = std::make_unique<dem::BedRun>(read_parameter_file(params, overrides), config,
-                                            dem::parse_stages(options->stages));
+        run = std::make_unique<dem::BedRun>(read_parameter_file(params, overrides), config, stages);
       }
       if (std::filesystem::exists(output) && !std::filesystem::is_directory(output))
         throw InputError("-o " + output.string() + ": exists and is not a directory");

@@ -54,8 +54,8 @@ TEST(Table, EveryBadInputGetsOneMessageWithFileLineAndColumn) {
   EXPECT_EQ(error_of("normal_load[uN],lateral_force[uN]\n"), "data.csv: no data rows below the header");
   // Against a fit model: a missing column, a wrong dimension, too few points, a negative load.
   EXPECT_EQ(error_of("normal_load[uN],friction[uN]\n1,2\n2,3\n3,4\n", "coulomb"),
-            "data.csv:1:1: missing column lateral_force[N-like unit]; the header has normal_load, "
-            "friction");
+            "data.csv:1:1: missing column lateral_force (a quantity in N or a prefixed unit of it, "
+            "e.g. lateral_force[N]); the header has normal_load, friction");
   EXPECT_EQ(error_of("normal_load[um],lateral_force[uN]\n1,2\n2,3\n3,4\n", "coulomb"),
             "data.csv:1:1: column normal_load [um] must have the dimension of N");
   EXPECT_EQ(error_of("normal_load[uN],lateral_force[uN]\n1,2\n2,3\n", "coulomb"),

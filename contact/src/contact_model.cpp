@@ -136,9 +136,12 @@ std::vector<SlotDescription> describe(const ContactModel<double>& model) {
 }
 
 void Particle::check(std::string_view where) const {
+  if (std::isnan(radius)) throw InputError(std::string(where) + ".radius: missing (expected a radius > 0 in m)");
   if (!(radius > 0.0) || !std::isfinite(radius))
     throw InputError(std::string(where) + ".radius = " + detail::format_number(radius) +
                      " m: expected > 0");
+  if (std::isnan(density))
+    throw InputError(std::string(where) + ".density: missing (expected a density > 0 in kg/m^3)");
   if (!(density > 0.0) || !std::isfinite(density))
     throw InputError(std::string(where) + ".density = " + detail::format_number(density) +
                      " kg/m^3: expected > 0");

@@ -158,8 +158,9 @@ const TableColumn& Table::require(const std::string& name, const std::string& si
   if (!c) {
     std::string present;
     for (const auto& other : columns) present += (present.empty() ? "" : ", ") + other.name;
-    throw InputError(source + ":" + std::to_string(header_line) + ":1: missing column " + name + "[" +
-                     si_unit + "-like unit]; the header has " + present);
+    throw InputError(source + ":" + std::to_string(header_line) + ":1: missing column " + name +
+                     " (a quantity in " + si_unit + " or a prefixed unit of it, e.g. " + name + "[" +
+                     si_unit + "]); the header has " + present);
   }
   if (!same_dimension(c->unit, parse_unit(si_unit)))
     throw InputError(source + ":" + std::to_string(header_line) + ":" + std::to_string(c->file_column) +

@@ -1,5 +1,6 @@
 #include "contactcal/fit/campaign.h"
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <fstream>
@@ -81,6 +82,13 @@ Campaign parse_campaign(const std::string& text, const std::filesystem::path& pa
     CampaignFit fit;
     fit.name = text_of(f, "name", at);
     fit.model = text_of(f, "model", at);
+    const auto& models = fit_model_names();
+    if (std::find(models.begin(), models.end(), fit.model) == models.end()) {
+      std::string known;
+      for (const auto& m : models) known += (known.empty() ? "" : ", ") + m;
+      throw InputError(at + " (" + fit.name + "): unknown model \"" + fit.model +
+                       "\"; expected one of " + known);
+    }
     fit.title = f.contains("title") ? text_of(f, "title", at) : fit.name;
     if (f.contains("lambda")) fit.settings.lambda = text_of(f, "lambda", at);
     if (f.contains("pull_off")) {
@@ -93,6 +101,10 @@ Campaign parse_campaign(const std::string& text, const std::filesystem::path& pa
     for (const auto& file : f["files"]) {
       if (!file.is_string()) throw InputError(at + ".files: expected strings");
       fit.files.push_back(dir / file.get<std::string>());
+      if (!std::filesystem::exists(fit.files.back()))
+        throw InputError(at + " (" + fit.name + ").files: " + file.get<std::string>() +
+                         " not found (file names are relative to the campaign's folder " +
+                         (dir.empty() ? std::string(".") : dir.string()) + ")");
     }
     if (f.contains("chapter") && !f["chapter"].is_object())
       throw InputError(at + ".chapter: expected {\"parameter\": \"printed value\"}");

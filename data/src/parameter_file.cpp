@@ -1,4 +1,6 @@
 #include "contactcal/data/parameter_file.h"
+
+#include "contactcal/data/json_document.h"
 #include "contactcal/data/units.h"
 
 #include <fstream>
@@ -81,16 +83,31 @@ std::string text_position(const std::string& text, std::size_t byte) {
 }
 
 
-ParameterDocument parse_parameter_json(const std::string& text, const std::string& source) {
-  json root;
+nlohmann::json parse_json_document(const std::string& text, const std::string& source) {
   try {
-    root = json::parse(text);
+    return json::parse(text);
   } catch (const json::parse_error& error) {
     std::string message = error.what();
     if (auto p = message.find("syntax error"); p != std::string::npos) message = message.substr(p);
     throw InputError(source + ": " + text_position(text, error.byte > 0 ? error.byte - 1 : 0) +
                      ": not valid JSON: " + message);
+  } catch (const json::exception& error) {
+    // A number beyond the range of double: nlohmann names the number, not its place.
+    std::string message = error.what();
+    std::string at = "";
+    if (const auto open = message.find("parsing '"); open != std::string::npos) {
+      const std::string number = message.substr(open + 9, message.rfind('\'') - open - 9);
+      if (const auto place = text.find(number); place != std::string::npos)
+        at = text_position(text, place) + ": ";
+      message = "a number beyond the range of a double, found " +
+                (number.size() > 40 ? number.substr(0, 40) + "..." : number);
+    }
+    throw InputError(source + ": " + at + "not valid JSON: " + message);
   }
+}
+
+ParameterDocument parse_parameter_json(const std::string& text, const std::string& source) {
+  const json root = parse_json_document(text, source);
   if (!root.is_object())
     throw InputError(source + ": expected a JSON object with keys " + known_top_level() +
                      ", found " + type_name(root));

@@ -10,6 +10,7 @@
 
 #include "contactcal/contact/error.h"
 #include "contactcal/data/atomic_file.h"
+#include "contactcal/data/json_document.h"
 #include "contactcal/data/parameter_file.h"
 #include "contactcal/data/plot.h"
 
@@ -58,15 +59,7 @@ Campaign read_campaign(const std::filesystem::path& path) {
 }
 
 Campaign parse_campaign(const std::string& text, const std::filesystem::path& path) {
-  json root;
-  try {
-    root = json::parse(text);
-  } catch (const json::parse_error& e) {
-    std::string message = e.what();
-    if (auto p = message.find("syntax error"); p != std::string::npos) message = message.substr(p);
-    throw InputError(path.string() + ": " + text_position(text, e.byte > 0 ? e.byte - 1 : 0) +
-                     ": not valid JSON: " + message);
-  }
+  json root = parse_json_document(text, path.string());
   const std::string where = path.string();
   if (!root.is_object() || !root.contains("fits") || !root["fits"].is_array() ||
       (root.contains("parameters") && !root["parameters"].is_object()))

@@ -237,26 +237,23 @@ void mercury_setters(std::ostringstream& out, const std::string& call, const Con
     set("setSlidingDissipation", number(sliding->damping), "gamma^l [N s/m]");
     set("setSlidingFrictionCoefficient", number(sliding->mu), "mu^l [1]");
   }
-  if (const auto* rolling = std::get_if<LinearRolling<double>>(&m.rolling)) {
-    if (rolling->lambda != LengthScale::radius) {
-      c.cannot("rolling.linear with lambda = contact_radius: MercuryDPM's rolling arm is D; not "
-               "exported");
-    } else {
-      set("setRollingStiffness", number(rolling->stiffness / 4.0), "k^ro / 4 [N/m]");
-      set("setRollingDissipation", number(rolling->damping / 4.0), "gamma^ro / 4 [N s/m]");
-      set("setRollingFrictionCoefficient", number(rolling->mu / 2.0), "mu^ro / 2 [1]");
+  // Rolling and torsion: the same conversion for both (see above).
+  auto torque_slot = [&](const auto& law, const std::string& slot, const std::string& setter,
+                         const std::string& symbol) {
+    if (law.lambda != LengthScale::radius) {
+      c.cannot(slot + ".linear with lambda = contact_radius: MercuryDPM's " + slot +
+               " arm is D; not exported");
+      return;
     }
-  }
-  if (const auto* torsion = std::get_if<LinearTorsion<double>>(&m.torsion)) {
-    if (torsion->lambda != LengthScale::radius) {
-      c.cannot("torsion.linear with lambda = contact_radius: MercuryDPM's torsion arm is D; not "
-               "exported");
-    } else {
-      set("setTorsionStiffness", number(torsion->stiffness / 4.0), "k^to / 4 [N/m]");
-      set("setTorsionDissipation", number(torsion->damping / 4.0), "gamma^to / 4 [N s/m]");
-      set("setTorsionFrictionCoefficient", number(torsion->mu / 2.0), "mu^to / 2 [1]");
-    }
-  }
+    set("set" + setter + "Stiffness", number(law.stiffness / 4.0), "k^" + symbol + " / 4 [N/m]");
+    set("set" + setter + "Dissipation", number(law.damping / 4.0),
+        "gamma^" + symbol + " / 4 [N s/m]");
+    set("set" + setter + "FrictionCoefficient", number(law.mu / 2.0), "mu^" + symbol + " / 2 [1]");
+  };
+  if (const auto* rolling = std::get_if<LinearRolling<double>>(&m.rolling))
+    torque_slot(*rolling, "rolling", "Rolling", "ro");
+  if (const auto* torsion = std::get_if<LinearTorsion<double>>(&m.torsion))
+    torque_slot(*torsion, "torsion", "Torsion", "to");
 }
 
 ExportResult mercurydpm_fragment(const ParameterSet& parameters, bool strict) {

@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
 # The whole test suite under AddressSanitizer + UndefinedBehaviorSanitizer (gcc), in build-asan/.
-# Not part of .ci/run: the instrumented build and run take about 20 minutes on 2 cores, over the
+# Not part of .ci/run: the instrumented build and run took 34 minutes on 2 cores, over the
 # suite's 10-minute budget. Usage: scripts/sanitize.sh [ctest arguments, e.g. -R Bed]
 set -euo pipefail
 cd "$(dirname "$0")/.."

@@ -292,6 +292,24 @@ ExportResult mercurydpm_fragment(const ParameterSet& parameters, bool strict) {
   return result;
 }
 
+// The impact decks' start and time steps: the particle starts 0.1% of r above the wall, the time
+// step is the wall contact's collision time / steps_per_collision, and the run lasts until three
+// collision times after the first touch.
+struct ImpactTiming {
+  double time_step, start;
+  long steps;
+};
+ImpactTiming impact_timing(const ParameterSet& parameters, double normal_speed,
+                           double steps_per_collision) {
+  const double radius = parameters.particle.radius;
+  const double tc = parameters.particle_wall().collision_time(parameters.particle.mass(), radius,
+                                                              normal_speed);
+  const double dt = tc / steps_per_collision;
+  const double start = 1.001 * radius;
+  return {dt, start,
+          std::lround(std::ceil((start - radius) / normal_speed / dt + 3.0 * steps_per_collision))};
+}
+
 // ---- LIGGGHTS ----------------------------------------------------------------------------------
 
 // LIGGGHTS's hertz damping |gamma_n| = 2 sqrt(5/6) |beta| sqrt(2 E* a m), beta = ln e /
@@ -379,12 +397,9 @@ ExportResult liggghts_impact_deck(const ParameterSet& parameters, double normal_
   const auto keywords_at = models.find(" tangential_damping");
   const std::string wall_models = models.substr(0, keywords_at);
   const std::string wall_keywords = models.substr(keywords_at);
-  const ContactModel<double> wall = parameters.particle_wall();
-  const double radius = parameters.particle.radius;
-  const double tc = wall.collision_time(parameters.particle.mass(), radius, normal_speed);
-  const double dt = tc / steps_per_collision;
-  const double start = 1.001 * radius;
-  const long steps = std::lround(std::ceil((start - radius) / normal_speed / dt + 3.0 * steps_per_collision));
+  const ImpactTiming timing = impact_timing(parameters, normal_speed, steps_per_collision);
+  const double radius = parameters.particle.radius, dt = timing.time_step, start = timing.start;
+  const long steps = timing.steps;
   std::ostringstream out;
   out << "# contactcal impact protocol for LIGGGHTS: a particle (type 1) dropped on the wall z = 0 "
          "(type 2)\n"
@@ -475,12 +490,10 @@ ExportResult lammps_impact_deck(const ParameterSet& parameters, double normal_sp
                                 double tangential_speed, double spin, double spin_normal,
                                 double steps_per_collision, bool strict) {
   Collector c{strict, {}};
+  const ImpactTiming timing = impact_timing(parameters, normal_speed, steps_per_collision);
+  const double radius = parameters.particle.radius, dt = timing.time_step, start = timing.start;
+  const long steps = timing.steps;
   const ContactModel<double> wall = parameters.particle_wall();
-  const double radius = parameters.particle.radius;
-  const double tc = wall.collision_time(parameters.particle.mass(), radius, normal_speed);
-  const double dt = tc / steps_per_collision;
-  const double start = 1.001 * radius;
-  const long steps = std::lround(std::ceil((start - radius) / normal_speed / dt + 3.0 * steps_per_collision));
   std::ostringstream out;
   out << "# contactcal impact protocol for LAMMPS: a particle dropped on the wall z = 0\n"
       << "units si\natom_style sphere\natom_modify map array\nboundary p p f\ncomm_modify vel yes\n"

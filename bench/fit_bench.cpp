@@ -26,6 +26,8 @@ BENCHMARK_CAPTURE(BM_Fit, rail, "rail", "rail.csv", "r")->Unit(benchmark::kMilli
 BENCHMARK_CAPTURE(BM_Fit, roughness, "roughness", "rolling_roughness.csv", "r")->Unit(benchmark::kMillisecond);
 BENCHMARK_CAPTURE(BM_Fit, hertz, "hertz", "indent_fused_quartz.csv", "r")->Unit(benchmark::kMillisecond);
 BENCHMARK_CAPTURE(BM_Fit, sinter, "sinter", "neck_radius_110C.csv", "r")->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(BM_Fit, modified_frenkel, "modified_frenkel", "neck_radius_110C.csv", "r")
+    ->Unit(benchmark::kMillisecond);
 BENCHMARK_CAPTURE(BM_Fit, friction_loop_replay, "friction_loop", "friction_loop_untreated_100uN.csv", "r")
     ->Unit(benchmark::kMillisecond);
 BENCHMARK_CAPTURE(BM_Fit, sinter_replay, "sinter_replay", "neck_radius_110C.csv", "r")

@@ -154,7 +154,7 @@ TEST(Cli, RunWritesEveryResultFileAndReplacesThePreviousResultsOnlyAtTheEnd) {
   const CommandResult run = calibrate("run " + std::string(CONTACTCAL_SOURCE_DIR) +
                                       "/data/sets/campaign.json -o " + out);
   ASSERT_EQ(run.code, 0) << run.output;
-  EXPECT_NE(run.output.find("[19/19] neck_replay (sinter_replay)"), std::string::npos) << run.output;
+  EXPECT_NE(run.output.find("[20/20] neck_replay (sinter_replay)"), std::string::npos) << run.output;
   EXPECT_FALSE(std::filesystem::exists(out + "/old.txt"));
   for (const char* file : {"parameters.json", "fits.csv", "report.md", "report.html",
                            "curves/sliding_untreated.csv", "plots/sliding_untreated.png",

@@ -5,6 +5,8 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <limits>
+#include <numbers>
 #include <random>
 
 #include "contactcal/data/parameter_file.h"
@@ -135,6 +137,63 @@ TEST(FitReplay, NeckGrowthRecoversTau) {
   EXPECT_NEAR(r.value("tau") / 666.0, 1.0, 0.05);
 }
 
+// Modified Frenkel (Pokluda et al. 1997): our quadrature and inversion against the paper's rate
+// equation and its geometry.
+TEST(FitModifiedFrenkel, AngleFollowsPokludasRateEquation) {
+  // d theta / d(t / tau) by central differences (step 1e-4 s: truncation ~1e-9 relative) against
+  // Eq. 14 printed form, at small, middle and large angles. 1e-7: round-off of the differences.
+  for (const double s : {0.01, 0.5, 2.0, 6.0}) {
+    const double h = 1e-4 * s;
+    const double numeric = (pokluda_angle(s + h) - pokluda_angle(s - h)) / (2.0 * h);
+    EXPECT_NEAR(numeric / pokluda_angle_rate(pokluda_angle(s)), 1.0, 1e-7) << "t/tau = " << s;
+  }
+  // Small angles: theta^2 = t / tau (the Frenkel line), to the next order ~ theta^2 = 1e-6.
+  EXPECT_NEAR(std::pow(pokluda_angle(1e-6), 2) / 1e-6, 1.0, 1e-5);
+  // Growth stalls at 90 degrees: the angle stays below pi/2 and approaches it.
+  EXPECT_LT(pokluda_angle(50.0), std::numbers::pi / 2);
+  EXPECT_NEAR(pokluda_angle(50.0), std::numbers::pi / 2, 1e-6);
+}
+
+TEST(FitModifiedFrenkel, NeckConservesVolumeAndStartsOnTheFrenkelLine) {
+  const double a0 = 1.5e-6, tau = 666.0, uncapped = std::numeric_limits<double>::infinity();
+  for (const double t : {10.0, 300.0, 3000.0}) {
+    const double theta = pokluda_angle(t / tau), x = modified_frenkel_neck_radius(tau, t, a0, uncapped);
+    // Each particle is a sphere of radius a = x / sin(theta) minus a cap of height a (1 - cos):
+    // its volume stays 4/3 pi a0^3 (Pokluda's volume condition), to round-off.
+    const double a = x / std::sin(theta), h = a * (1.0 - std::cos(theta));
+    const double volume = 4.0 / 3.0 * std::numbers::pi * a * a * a - std::numbers::pi * h * h * (3.0 * a - h) / 3.0;
+    EXPECT_NEAR(volume / (4.0 / 3.0 * std::numbers::pi * a0 * a0 * a0), 1.0, 1e-12) << "t = " << t;
+  }
+  // Early on x / a0 = sqrt(t / tau) (Frenkel with the same tau), within the next order, 1e-4.
+  EXPECT_NEAR(modified_frenkel_neck_radius(tau, 1e-4 * tau, a0, uncapped) / (a0 * 1e-2), 1.0, 1e-4);
+  // At full coalescence the neck is the final radius 2^(1/3) a0.
+  EXPECT_NEAR(modified_frenkel_neck_radius(tau, 50.0 * tau, a0, uncapped) / (std::cbrt(2.0) * a0), 1.0, 1e-6);
+}
+
+TEST(FitModifiedFrenkel, FitRecoversTauAndIsComparedWithFrenkelOnTheChaptersSet) {
+  // Noise-free neck radii of the model at the chapter's times, tau = 666 s, a0 = 1.5 um: the fit
+  // recovers tau to the solver's tolerance (1e-6). (Before the solver's gradient tolerance was
+  // made relative, such fits of residuals ~1e-9 m stopped 0.5% short.)
+  std::ostringstream csv;
+  csv.precision(17);
+  csv << "# harmonic_mean_radius[um]: 1.5\ntime[s],neck_radius[m]\n";
+  for (int t = 20; t <= 180; t += 10)
+    csv << t << "," << modified_frenkel_neck_radius(666.0, t, 1.5e-6, 1.0) << "\n";
+  const FitResult r = fit_model("modified_frenkel", {parse_table(csv.str(), "synthetic")}, {}).result;
+  ASSERT_TRUE(r.converged);
+  EXPECT_NEAR(r.value("tau") / 666.0, 1.0, 1e-6);
+  // On the bundled set (made with the chapter's power law, n = 1, 2% scatter) the laws are fitted
+  // side by side. Pokluda's neck grows slower than Frenkel's line at the same tau (x / (a0
+  // sqrt(t / tau)) = 0.96 at t / tau = 0.17, where the plateau starts), so its tau comes out
+  // smaller; the shapes differ by at most 4% before the plateau, so 17 points with 2% scatter
+  // cannot decide between them: AIC within 2.
+  const FitResult frenkel = fit_bundled("frenkel", "neck_radius_110C.csv").result;
+  const FitResult modified = fit_bundled("modified_frenkel", "neck_radius_110C.csv").result;
+  ASSERT_TRUE(modified.converged);
+  EXPECT_LT(modified.value("tau"), frenkel.value("tau"));
+  EXPECT_LT(std::abs(frenkel.aic - modified.aic), 2.0);
+}
+
 TEST(FitUncertainty, SixtyEightPercentIntervalsCoverTheTrueMuAsOftenAsTheyShould) {
   // 200 noise realisations of a Coulomb set (mu = 0.3, f_a = 10 uN, 40 loads 5..100 uN, sigma
   // 1 uN, unweighted). A 68% interval that covers 60..76% of the time: the binomial standard
@@ -189,6 +248,7 @@ TEST(FitGradients, AutomaticDerivativesOfEveryClosedFormAgreeWithNumericDifferen
   const std::vector<double> time = {60.0}, neck = {4e-7};
   expect_gradient_agrees<2>(SinterClosedResidual<false>{&time, &neck, 1.5e-6, 2.5e-7}, {666.0, 1.0}, 0);
   expect_gradient_agrees<1>(SinterClosedResidual<true>{&time, &neck, 1.5e-6, 2.5e-7}, {666.0}, 0);
+  expect_gradient_agrees<1>(ModifiedFrenkelResidual{&time, &neck, 1.5e-6, 2.5e-7}, {666.0}, 0);
 }
 
 // Replay residuals have no automatic derivative (replay.h says why); the fits take central

@@ -48,12 +48,32 @@ FitProblem::FitProblem(std::string model, std::vector<FitParameter> parameters,
 
 FitResult FitProblem::solve(const FitOptions& options) {
   const int n = static_cast<int>(parameters_.size());
+  // Unweighted data: residuals in units of their starting rms, so that the solver's tolerances
+  // mean the same for a neck radius in metres as for a friction coefficient. Weighted residuals
+  // are already in units of sigma.
+  double unit = 1.0;
+  if (sigma_.empty()) {
+    double sum = 0.0;
+    std::size_t count = 0;
+    const double* at[] = {scaled_.data()};
+    for (auto& [cost, residuals] : pending_) {
+      std::vector<double> r(residuals);
+      if (!cost->Evaluate(at, r.data(), nullptr)) continue;
+      for (const double v : r) sum += v * v;
+      count += residuals;
+    }
+    const double rms = count > 0 ? std::sqrt(sum / static_cast<double>(count)) : 0.0;
+    if (rms > 0.0 && std::isfinite(rms)) unit = 1.0 / rms;
+  }
+  *unit_ = unit;
   ceres::Problem problem;
   for (auto& [cost, count] : pending_) {
     ceres::LossFunction* loss = nullptr;
-    // A robust loss acts per point; for a replay block the whole curve is one block.
-    if (options.loss == RobustLoss::huber) loss = new ceres::HuberLoss(options.loss_scale);
-    if (options.loss == RobustLoss::cauchy) loss = new ceres::CauchyLoss(options.loss_scale);
+    // A robust loss acts per point; for a replay block the whole curve is one block. Its scale
+    // is in units of the residual (of sigma when given), so it follows the residual unit.
+    const double loss_scale = options.loss_scale * unit;
+    if (options.loss == RobustLoss::huber) loss = new ceres::HuberLoss(loss_scale);
+    if (options.loss == RobustLoss::cauchy) loss = new ceres::CauchyLoss(loss_scale);
     problem.AddResidualBlock(cost, loss, scaled_.data());
   }
   pending_.clear();
@@ -89,10 +109,11 @@ FitResult FitProblem::solve(const FitOptions& options) {
   std::vector<double> weighted_residuals;
   double cost = 0.0;
   problem.Evaluate(evaluate, &cost, &weighted_residuals, nullptr, nullptr);
-  result.residual_sum = 2.0 * cost;
+  const double solver_residual_sum = 2.0 * cost;  // in the residual unit
+  result.residual_sum = solver_residual_sum / (unit * unit);
   double unweighted_sum = 0.0;
   for (std::size_t i = 0; i < weighted_residuals.size(); ++i) {
-    const double r = weighted_residuals[i] * (sigma_.empty() ? 1.0 : sigma_[i]);
+    const double r = weighted_residuals[i] / unit * (sigma_.empty() ? 1.0 : sigma_[i]);
     result.residuals.push_back(r);
     unweighted_sum += r * r;
   }
@@ -130,8 +151,8 @@ FitResult FitProblem::solve(const FitOptions& options) {
     }
   }
   // Ceres's covariance is the covariance only for unit-variance residuals: without sigmas, scale
-  // by the residual variance s^2 = RSS / (n - p).
-  if (!result.weighted && result.dof > 0) covariance *= result.residual_sum / result.dof;
+  // by the residual variance s^2 = RSS / (n - p), in the unit the solver saw (the unit cancels).
+  if (!result.weighted && result.dof > 0) covariance *= solver_residual_sum / result.dof;
   Eigen::VectorXd scale(n);
   for (int k = 0; k < n; ++k) scale[k] = scales_[k];
   result.covariance = scale.asDiagonal() * covariance * scale.asDiagonal();

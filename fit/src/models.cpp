@@ -413,43 +413,106 @@ FitOutput fit_hertz(const Table& table, const FitSettings& settings) {
 }
 
 
-FitOutput fit_sinter_closed_form(const Table& table, const FitSettings& settings, bool frenkel) {
+enum class NeckLaw { frenkel, modified_frenkel, power_law };
+
+FitOutput fit_sinter_closed_form(const Table& table, const FitSettings& settings, NeckLaw law) {
   const auto& time = table.require("time", "s");
   const auto& neck = table.require("neck_radius", "m");
   require_positive(table, time, "a time");
   const double r_bar = table.metadata_number("harmonic_mean_radius", "m");
   const double delta_star =
       table.metadata_number("delta_star", "m", std::numeric_limits<double>::infinity());
-  const std::string name = frenkel ? "frenkel" : "sinter";
-  require_points(table, frenkel ? 1 : 2, name);
-  // Start from the first point with n = 1: (x / r_bar)^2 = t / tau.
+  const bool power_law = law == NeckLaw::power_law;
+  const std::string name = law == NeckLaw::frenkel            ? "frenkel"
+                           : law == NeckLaw::modified_frenkel ? "modified_frenkel"
+                                                              : "sinter";
+  require_points(table, power_law ? 2 : 1, name);
+  // Start from the first point with n = 1: (x / r_bar)^2 = t / tau (all three laws at early times).
   const double ratio = neck.values.front() / r_bar;
   const double tau0 = time.values.front() / std::max(ratio * ratio, 1e-12);
   std::vector<FitParameter> p = {{"tau", "s", tau0, 1e-12, kInfinity, "sintering time scale"}};
-  if (!frenkel) p.push_back({"n", "1", 1.0, 0.2, 10.0, "sintering exponent"});
+  if (power_law) p.push_back({"n", "1", 1.0, 0.2, 10.0, "sintering exponent"});
   FitProblem problem(name, p, table.rows(), neck.sigma);
-  if (frenkel)
+  if (law == NeckLaw::frenkel)
     problem.add_points<1>(SinterClosedResidual<true>{&time.values, &neck.values, r_bar, delta_star});
+  else if (law == NeckLaw::modified_frenkel)
+    problem.add_points<1>(ModifiedFrenkelResidual{&time.values, &neck.values, r_bar, delta_star});
   else
     problem.add_points<2>(SinterClosedResidual<false>{&time.values, &neck.values, r_bar, delta_star});
   FitOutput out;
   out.result = problem.solve(settings.options);
   out.set_axes("time", "s", "neck_radius", "m");
   out.series.push_back(data_series(table.source, time, neck));
-  const double tau = out.result.values[0], n = frenkel ? 1.0 : out.result.values[1];
+  const double tau = out.result.values[0], n = power_law ? out.result.values[1] : 1.0;
   const double t_max = *std::max_element(time.values.begin(), time.values.end());
-  out.series.push_back(model_series(frenkel ? "Frenkel" : "power law (tau, n)", t_max * 1e-3, t_max,
-                                    [=](double t) {
-                                      return sinter_neck_radius(tau, n, t, r_bar, delta_star);
-                                    }));
+  const std::string label = law == NeckLaw::frenkel            ? "Frenkel"
+                            : law == NeckLaw::modified_frenkel ? "modified Frenkel (Pokluda 1997)"
+                                                               : "power law (tau, n)";
+  out.series.push_back(model_series(label, t_max * 1e-3, t_max, [=](double t) {
+    return law == NeckLaw::modified_frenkel
+               ? modified_frenkel_neck_radius(tau, t, r_bar, delta_star)
+               : sinter_neck_radius(tau, n, t, r_bar, delta_star);
+  }));
   return out;
 }
 
 }  // namespace
 
+// Pokluda et al. 1997, Eq. 14, with time in units of tau = a0 eta / Gamma.
+double pokluda_angle_rate(double theta) {
+  const double c = std::cos(theta), s = std::sin(theta);
+  // 1 - cos written as 2 sin^2(theta / 2): no cancellation at small angles.
+  const double one_minus_c = 2.0 * std::pow(std::sin(0.5 * theta), 2);
+  return std::pow(2.0, -5.0 / 3.0) * c * s * std::cbrt(2.0 - c) / (one_minus_c * std::cbrt(1.0 + c));
+}
+
+namespace {
+// t / tau at the angle where y = -log(cos theta), i.e. w = 1 - cos(theta) = 1 - exp(-y): substituting c = cos(phi) in the integral of
+// 1 / pokluda_angle_rate gives 2^(5/3) times the integral over v = 1 - c in [0, w] of
+// f(v) = 1 / ((1 - v) (2 - v)^(2/3) (1 + v)^(1/3)). Its pole at v = 1 (theta = 90 deg, where
+// growth stalls) is 2^(-1/3) / (1 - v), integrated exactly; the rest is analytic on [-1, 2) and a
+// 16-point Gauss-Legendre rule takes it to round-off.
+double pokluda_time(double y) {
+  const double w = -std::expm1(-y);
+  static constexpr double node[8] = {0.0950125098376374, 0.2816035507792589, 0.4580167776572274,
+                                     0.6178762444026438, 0.7554044083550030, 0.8656312023878318,
+                                     0.9445750230732326, 0.9894009349916499};
+  static constexpr double weight[8] = {0.1894506104550685, 0.1826034150449236, 0.1691565193950025,
+                                       0.1495959888165767, 0.1246289712555339, 0.0951585116824928,
+                                       0.0622535239386479, 0.0271524594117541};
+  const double pole = std::cbrt(0.5);  // 2^(-1/3)
+  auto regular = [&](double v) {
+    return (1.0 / (std::cbrt((2.0 - v) * (2.0 - v) * (1.0 + v))) - pole) / (1.0 - v);
+  };
+  double integral = 0.0;
+  for (int k = 0; k < 8; ++k)
+    integral += weight[k] * (regular(0.5 * w * (1.0 + node[k])) + regular(0.5 * w * (1.0 - node[k])));
+  integral *= 0.5 * w;
+  return std::pow(2.0, 5.0 / 3.0) * (integral + pole * y);
+}
+}  // namespace
+
+double pokluda_angle(double s) {
+  if (!(s > 0.0)) return 0.0;
+  // Newton in y = -log(1 - w), in which t / tau grows about linearly (2 y at small angles,
+  // 2^(4/3) y near 90 deg), so it converges from s / 2 in a few steps for any s.
+  double y = 0.5 * s;
+  for (int iteration = 0; iteration < 100; ++iteration) {
+    const double w = -std::expm1(-y);
+    // d(t / tau) / dy = 2^(5/3) f(w) (1 - w), with the pole cancelled by hand.
+    const double slope = std::pow(2.0, 5.0 / 3.0) / std::cbrt((2.0 - w) * (2.0 - w) * (1.0 + w));
+    const double step = (pokluda_time(y) - s) / slope;
+    y = std::max(y - step, 0.5 * y);
+    if (std::abs(step) <= 1e-15 * y) break;
+  }
+  const double w = -std::expm1(-y);
+  return 2.0 * std::asin(std::sqrt(0.5 * w));
+}
+
 const std::vector<std::string>& fit_model_names() {
   static const std::vector<std::string> names = {
-      "hertz", "coulomb", "rolling", "rail", "torsion", "roughness", "frenkel", "sinter",
+      "hertz", "coulomb", "rolling", "rail", "torsion", "roughness", "frenkel", "modified_frenkel",
+      "sinter",
       "friction_loop", "indent", "sinter_replay"};
   return names;
 }
@@ -463,8 +526,12 @@ FitOutput fit_model(const std::string& model, const std::vector<Table>& tables,
   if (model == "roughness") return fit_roughness(single(tables, model), settings);
   if (model == "torsion") return fit_torsion(single(tables, model), settings);
   if (model == "hertz") return fit_hertz(single(tables, model), settings);
-  if (model == "frenkel") return fit_sinter_closed_form(single(tables, model), settings, true);
-  if (model == "sinter") return fit_sinter_closed_form(single(tables, model), settings, false);
+  if (model == "frenkel")
+    return fit_sinter_closed_form(single(tables, model), settings, NeckLaw::frenkel);
+  if (model == "modified_frenkel")
+    return fit_sinter_closed_form(single(tables, model), settings, NeckLaw::modified_frenkel);
+  if (model == "sinter")
+    return fit_sinter_closed_form(single(tables, model), settings, NeckLaw::power_law);
   if (model == "friction_loop") return fit_friction_loop_replay(single(tables, model), settings);
   if (model == "sinter_replay") return fit_sinter_replay(single(tables, model), settings);
   if (model == "indent") return fit_indent_replay(single(tables, model), settings);

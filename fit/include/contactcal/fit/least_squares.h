@@ -95,21 +95,27 @@ class FitProblem {
   std::vector<std::pair<ceres::CostFunction*, std::size_t>> pending_;  // cost, residuals
   int kind_ = 0;  // 1 points, 2 replay
   std::vector<std::shared_ptr<void>> keep_alive_;  // residual functors the costs point to
+  // Unweighted residuals are in SI units, and a neck radius misfit of 1e-12 m has gradients far
+  // below Ceres's tolerances and below round-off of the parameters (x - g == x): the fit would
+  // stop short. solve() sets this to 1 / (rms of the starting residuals) for unweighted data.
+  std::shared_ptr<double> unit_ = std::make_shared<double>(1.0);
 };
 
-// Each point's cost: the physical parameters from the scaled ones, residual / sigma.
+// Each point's cost: the physical parameters from the scaled ones, residual / sigma, times the
+// problem's residual unit (FitProblem::solve: 1 with sigmas, 1 / start rms without).
 template <int N, class Residual>
 struct ScaledPointCost {
   const Residual* residual;
   std::size_t index;
   double weight;
   std::array<double, N> scale;
+  const double* unit = nullptr;
   template <class T>
   bool operator()(const T* scaled, T* r) const {
     T p[N];
     for (int k = 0; k < N; ++k) p[k] = scaled[k] * scale[k];
     if (!(*residual)(p, index, r)) return false;
-    r[0] *= weight;
+    r[0] *= weight * (unit ? *unit : 1.0);
     return true;
   }
 };
@@ -125,7 +131,7 @@ void FitProblem::add_points(const Residual& residual) {
   for (std::size_t i = 0; i < n_points_; ++i) {
     const double weight = sigma_.empty() ? 1.0 : 1.0 / sigma_[i];
     pending_.push_back({new ceres::AutoDiffCostFunction<ScaledPointCost<N, Residual>, 1, N>(
-                            new ScaledPointCost<N, Residual>{shared.get(), i, weight, scale}),
+                            new ScaledPointCost<N, Residual>{shared.get(), i, weight, scale, unit_.get()}),
                         1});
   }
   kind_ = 1;
@@ -135,11 +141,12 @@ template <class Residual>
 struct ScaledReplayCost {
   Residual residual;
   std::vector<double> scale, weight;
+  const double* unit;
   bool operator()(double const* const* scaled, double* r) const {
     std::vector<double> p(scale.size());
     for (std::size_t k = 0; k < scale.size(); ++k) p[k] = scaled[0][k] * scale[k];
     if (!residual(p.data(), r)) return false;
-    for (std::size_t i = 0; i < weight.size(); ++i) r[i] *= weight[i];
+    for (std::size_t i = 0; i < weight.size(); ++i) r[i] *= weight[i] * *unit;
     return true;
   }
 };
@@ -150,7 +157,7 @@ void FitProblem::add_replay(const Residual& residual) {
   if (!sigma_.empty())
     for (std::size_t i = 0; i < n_points_; ++i) weight[i] = 1.0 / sigma_[i];
   auto* cost = new ceres::DynamicNumericDiffCostFunction<ScaledReplayCost<Residual>, ceres::CENTRAL>(
-      new ScaledReplayCost<Residual>{residual, scales_, weight});
+      new ScaledReplayCost<Residual>{residual, scales_, weight, unit_.get()});
   cost->AddParameterBlock(static_cast<int>(parameters_.size()));
   cost->SetNumResiduals(static_cast<int>(n_points_));
   pending_.push_back({cost, n_points_});

@@ -3,7 +3,9 @@
 // (replay.h) run a protocol.
 #pragma once
 
+#include <cmath>
 #include <string>
+#include <type_traits>
 #include <vector>
 
 #include "contactcal/data/table.h"
@@ -64,6 +66,45 @@ T sinter_neck_radius(const T& tau, const T& n, double time, double harmonic_mean
   const double cap = delta_star / harmonic_mean_radius;
   if (u > cap) u = T(cap);
   return harmonic_mean_radius * sqrt(u);
+}
+
+// Modified Frenkel (Pokluda, Bellehumeur & Vlachopoulos, AIChE J. 43 (1997) 3253, Eq. 14):
+// viscous coalescence of two equal spheres of initial radius a0 in the sintering angle theta
+// (sin theta = x / a), with volume conservation a = a0 (4 / ((1 + cos)^2 (2 - cos)))^(1/3).
+// Time is measured in tau = a0 eta / Gamma, so that at small angles theta^2 = t / tau and the
+// neck x / a0 = sqrt(t / tau) is the chapter's Frenkel line with the same tau.
+// Pokluda's rate d theta / d(t / tau) = 2^(-5/3) cos sin (2 - cos)^(1/3) / ((1 - cos)(1 + cos)^(1/3)).
+double pokluda_angle_rate(double theta);
+// theta at t / tau = s (s >= 0): the inverse of the integral of 1 / pokluda_angle_rate.
+double pokluda_angle(double s);
+
+namespace detail {
+template <class T>
+double scalar_part(const T& x) {
+  if constexpr (std::is_same_v<T, double>) return x;
+  else return x.a;  // ceres::Jet
+}
+}  // namespace detail
+
+// The neck radius of the modified Frenkel model, x = a sin(theta); capped, like the power law,
+// where the contact law's plastic overlap would reach delta_* (x* = sqrt(r_bar delta_*)), so that
+// a comparison on the same data tests the growth law only. a0 = r_bar (exact for equal spheres).
+template <class T>
+T modified_frenkel_neck_radius(const T& tau, double time, double harmonic_mean_radius,
+                               double delta_star) {
+  using std::cos;
+  using std::pow;
+  using std::sin;
+  const T s = time / tau;
+  const double theta0 = pokluda_angle(detail::scalar_part(s));
+  // Implicit function theorem: d theta / d s = Pokluda's rate, carried through the Jet part.
+  const T theta = T(theta0) + (s - T(detail::scalar_part(s))) * pokluda_angle_rate(theta0);
+  const T c = cos(theta);
+  const T radius = harmonic_mean_radius * pow(4.0 / ((1.0 + c) * (1.0 + c) * (2.0 - c)), 1.0 / 3.0);
+  T neck = radius * sin(theta);
+  const double cap = std::sqrt(harmonic_mean_radius * delta_star);
+  if (neck > cap) neck = T(cap);
+  return neck;
 }
 
 }  // namespace contactcal

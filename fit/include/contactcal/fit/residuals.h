@@ -90,4 +90,17 @@ struct SinterClosedResidual {
   }
 };
 
+// The neck radius of the modified Frenkel model (models.h), one parameter tau.
+struct ModifiedFrenkelResidual {
+  const std::vector<double>* time;
+  const std::vector<double>* neck;
+  double harmonic_mean_radius, delta_star;
+  template <class T>
+  bool operator()(const T* p, std::size_t i, T* r) const {
+    r[0] = modified_frenkel_neck_radius(p[0], (*time)[i], harmonic_mean_radius, delta_star) -
+           (*neck)[i];
+    return true;
+  }
+};
+
 }  // namespace contactcal

@@ -1,4 +1,5 @@
-// calibrate export --params P.json --to json|lammps|liggghts|mercurydpm [-o FILE] [--strict] [--deck impact|bed]
+// calibrate export --params P.json --to json|lammps|liggghts|mercurydpm [-o FILE] [--strict]
+//                  [--deck impact|rolling|bed]
 #include <iostream>
 #include <memory>
 
@@ -7,6 +8,7 @@
 #include "contactcal/data/parameter_file.h"
 #include "contactcal/dem/bed.h"
 #include "contactcal/experiments/impact.h"
+#include "contactcal/experiments/rolling.h"
 #include "settings_help.h"
 
 namespace contactcal::cli {
@@ -31,7 +33,7 @@ void add_export_command(CLI::App& app, Action& action) {
                 "refuse (exit 2) instead of warning when the target cannot express a slot");
   sub->add_option("--deck", options->deck,
                   "lammps: a runnable input deck of a protocol instead of the coefficient lines "
-                  "(impact: settings --set protocol.NAME=VALUE; bed: the deposit stage of "
+                  "(impact, rolling: settings --set protocol.NAME=VALUE; bed: the deposit stage of "
                   "calibrate bed, same particles, settings --set bed.NAME=VALUE, run for "
                   "bed.deposit_time_limit)");
   sub->add_option("--set", options->sets,
@@ -42,17 +44,19 @@ void add_export_command(CLI::App& app, Action& action) {
     action = [options]() {
       std::vector<std::string> rest, overrides;
       const NamedValues bed_settings = protocol_settings<dem::BedConfig>(options->sets, rest, "bed.");
-      const NamedValues settings = protocol_settings<ImpactConfig>(rest, overrides);
+      const NamedValues settings = options->deck == "rolling"
+                                       ? protocol_settings<RollingConfig>(rest, overrides)
+                                       : protocol_settings<ImpactConfig>(rest, overrides);
       const ParameterSet parameters = read_parameter_file(options->params, overrides);
       const ExportTarget target = export_target(options->target);
       ExportResult result;
       if (!options->deck.empty()) {
         const bool engine = target == ExportTarget::lammps || target == ExportTarget::liggghts;
-        if ((options->deck != "impact" && options->deck != "bed") || !engine ||
-            (options->deck == "bed" && target != ExportTarget::lammps))
+        if ((options->deck != "impact" && options->deck != "rolling" && options->deck != "bed") ||
+            !engine || (options->deck != "impact" && target != ExportTarget::lammps))
           throw InputError("--deck " + options->deck +
-                           ": expected --deck impact (--to lammps or liggghts) or --deck bed "
-                           "(--to lammps)");
+                           ": expected --deck impact (--to lammps or liggghts), --deck rolling or "
+                           "--deck bed (--to lammps)");
         if (options->deck == "bed") {
           // The particles calibrate bed inserts (same seed), at the start of its deposit stage.
           const dem::BedConfig config = configure<dem::BedConfig>(bed_settings, "bed");
@@ -77,6 +81,16 @@ void add_export_command(CLI::App& app, Action& action) {
               "deck bed: the deposit stage only, adhesion off as in calibrate bed; it runs for "
               "bed.deposit_time_limit = " + detail::format_number(config.deposit_time_limit) +
               " s (calibrate bed stops earlier once settled)");
+          for (const auto& w : result.warnings) std::cerr << "calibrate: warning: " << w << "\n";
+          emit(result.text, options->output);
+          return 0;
+        }
+        if (options->deck == "rolling") {
+          // The same parameter file for the substrate and the indenter, as simulate rolling
+          // without --indenter; output every 100 steps.
+          const RollingConfig config = configure<RollingConfig>(settings, "protocol");
+          result = lammps_rolling_deck(parameters, config.normal_load, config.travel, config.speed,
+                                       50.0, 100, options->strict);
           for (const auto& w : result.warnings) std::cerr << "calibrate: warning: " << w << "\n";
           emit(result.text, options->output);
           return 0;

@@ -12,6 +12,8 @@
 
 #include "contactcal/data/parameter_file.h"
 #include "contactcal/experiments/impact.h"
+#include "contactcal/experiments/protocol_support.h"
+#include "contactcal/experiments/rolling.h"
 #include "test_helpers.h"
 
 namespace contactcal {
@@ -187,6 +189,58 @@ TEST(LammpsImpact, RollingResistanceAndTwistingMatchSimulateWithinOnePercent) {
   EXPECT_NEAR(lammps.spin_normal / ours.result("rebound_spin_normal").value, 1.0, 0.01);
   // The torques did act: the spins changed by more than the 1% tolerance.
   EXPECT_LT(ours.result("rebound_spin_normal").value, 0.98 * config.spin_normal);
+}
+
+TEST(LammpsRolling, ExportedRollingDeckMatchesSimulateRollingWithinOnePercent) {
+  // Issue 6: the rolling protocol deck. Hertz-Mindlin with Table 2's rolling resistance (lambda =
+  // r) and twisting, no adhesion (LAMMPS has no linear_reversible). LAMMPS integrates inertia:
+  // at 3 cm/s the 10 um travel lasts ~1.4e4 collision times (50 steps each, as the CLI's deck),
+  // and the lateral oscillation the indenter's start excites (undamped springs) averages out of
+  // the mean (measured 0.2%; at 25 steps per collision time 0.7%). Compared over the protocol's
+  // central half: lateral force (the rolling resistance, ~mu_ro f_n), spin and the normal load
+  // the fixed gap carries, each within 1%.
+  ParameterSet p = bundled("glass_sphere_on_si_rolling.json");
+  p.contact.adhesion = NoAdhesion<double>{};
+  RollingConfig config = testing::with_defaults<RollingConfig>();
+  config.speed = 0.03;
+  if (std::system("command -v lmp > /dev/null 2>&1") != 0)
+    GTEST_SKIP() << "lmp (Debian package lammps) is not installed";
+  const auto dir = std::filesystem::path(::testing::TempDir()) /
+                   ("contactcal_rolling_" + std::to_string(::getpid()));
+  std::filesystem::remove_all(dir);
+  std::filesystem::create_directories(dir);
+  const ExportResult deck =
+      lammps_rolling_deck(p, config.normal_load, config.travel, config.speed, 50.0, 100, true);
+  std::ofstream(dir / "in.rolling") << deck.text;
+  const std::string command = "cd " + dir.string() + " && lmp -in in.rolling -log none -screen none";
+  ASSERT_EQ(std::system(command.c_str()), 0) << command;
+  std::ifstream history(dir / "rolling_history.txt");
+  const double low = 0.5 * (1.0 - config.averaging_fraction) * config.travel, high = config.travel - low;
+  double lateral = 0, load = 0, spin = 0;
+  int rows = 0;
+  for (std::string line; std::getline(history, line);) {
+    if (line.empty() || line[0] == '#') continue;
+    std::istringstream row(line);
+    double d, f, n, x, w;
+    row >> d >> f >> n >> x >> w;
+    if (d < low || d > high) continue;
+    lateral += f;
+    load += n;
+    spin += w;
+    ++rows;
+  }
+  ASSERT_GT(rows, 100);
+  const Curve ours = simulate_rolling(p, p, config);
+  const auto& x = ours.column("displacement").values;
+  const double our_spin = path_mean(x, ours.column("particle_spin_y").values, low, high);
+  std::cout << "LAMMPS rolling: lateral " << lateral / rows << " N, load " << load / rows
+            << " N, spin " << spin / rows << " rad/s; calibrate: "
+            << ours.result("mean_lateral_force").value << " N, spin " << our_spin << " rad/s\n";
+  EXPECT_NEAR(lateral / rows / ours.result("mean_lateral_force").value, 1.0, 0.01);
+  EXPECT_NEAR(load / rows / config.normal_load, 1.0, 0.01);
+  EXPECT_NEAR(spin / rows / our_spin, 1.0, 0.01);
+  // The rolling resistance did act: the lateral force is mu_ro f_n to within the overlap's share.
+  EXPECT_NEAR(ours.result("mean_lateral_force").value / (7.9e-4 * config.normal_load), 1.0, 0.01);
 }
 
 // ---- MercuryDPM -------------------------------------------------------------------------------

@@ -522,6 +522,89 @@ ExportResult lammps_impact_deck(const ParameterSet& parameters, double normal_sp
   return r;
 }
 
+namespace {
+// The particle-wall normal force at overlap `delta` with everything at rest, on virgin loading.
+double static_wall_force(const ContactModel<double>& wall, const ParameterSet& p, double delta) {
+  const double radius = p.particle.radius;
+  const auto g = sphere_wall_geometry<double>(Vec3<double>(0, 0, radius - delta), radius,
+                                              p.particle.mass(), Vec3<double>::Zero(),
+                                              Vec3<double>::UnitZ());
+  ContactState<double> state;
+  const ContactKinematics<double> still;
+  return wall.evaluate(g, still, state, 0.0).normal_force;
+}
+}  // namespace
+
+ExportResult lammps_rolling_deck(const ParameterSet& parameters, double normal_load, double travel,
+                                 double speed, double steps_per_collision, long output_interval,
+                                 bool strict) {
+  Collector c{strict, {}};
+  const double radius = parameters.particle.radius, mass = parameters.particle.mass();
+  const ContactModel<double> wall = parameters.particle_wall();
+  // The overlap that carries the load: bisection on the monotonic loading branch, to 1e-14 of r.
+  double low = 0.0, high = radius;
+  if (!(static_wall_force(wall, parameters, high) > normal_load))
+    throw InputError("--deck rolling: protocol.normal_load = " + detail::format_number(normal_load) +
+                     " N needs an overlap beyond the particle radius");
+  while (high - low > 1e-14 * radius) {
+    const double mid = 0.5 * (low + high);
+    (static_wall_force(wall, parameters, mid) < normal_load ? low : high) = mid;
+  }
+  const double overlap = 0.5 * (low + high);
+  // Collision time of the particle between the two contacts, linearised at that overlap:
+  // pi sqrt(m / (2 k)), k = dF/d(delta) by central differences.
+  const double h = 1e-4 * overlap;
+  const double stiffness = (static_wall_force(wall, parameters, overlap + h) -
+                            static_wall_force(wall, parameters, overlap - h)) / (2.0 * h);
+  const double tc = std::numbers::pi * std::sqrt(mass / (2.0 * stiffness));
+  const double dt = tc / steps_per_collision;
+  const double duration = travel / speed;
+  const long steps = std::lround(std::ceil(duration / dt));
+  if (duration < 1000.0 * tc)
+    c.warnings.push_back("deck rolling: travel / speed = " + detail::format_number(duration) +
+                         " s is less than 1000 collision times (" + detail::format_number(tc) +
+                         " s): LAMMPS's inertia will show; calibrate's protocol is quasi-static");
+  if (steps > 100000000)
+    c.warnings.push_back("deck rolling: " + std::to_string(steps) +
+                         " steps; raise protocol.speed (the protocol stays quasi-static while "
+                         "travel / speed exceeds about 1000 collision times, " +
+                         detail::format_number(1000.0 * tc) + " s)");
+  const double gap = 2.0 * (radius - overlap);
+  std::ostringstream out;
+  out << "# contactcal rolling protocol for LAMMPS: the particle between the substrate z = 0 and a\n"
+      << "# flat indenter at z = " << number(gap) << " m sheared along x at " << number(speed)
+      << " m/s; each contact carries " << number(normal_load) << " N at overlap "
+      << number(overlap) << " m\n"
+      << "units si\natom_style sphere\natom_modify map array\nboundary p p f\ncomm_modify vel yes\n"
+      << "region box block " << number(-4 * radius) << " " << number(4 * radius) << " "
+      << number(-4 * radius) << " " << number(4 * radius) << " " << number(-radius) << " "
+      << number(3 * radius) << "\n"
+      << "create_box 1 box\ncreate_atoms 1 single 0 0 " << number(radius - overlap) << "\n"
+      << "set atom 1 diameter " << number(2 * radius) << " density "
+      << number(parameters.particle.density) << "\n"
+      << "pair_style granular\npair_coeff * * " << lammps_model(wall, radius, c) << "\n"
+      << "fix substrate all wall/gran granular " << lammps_model(wall, radius, c)
+      << " zplane 0.0 NULL contacts\n"
+      << "fix indenter all wall/gran granular " << lammps_model(wall, radius, c) << " zplane NULL "
+      << number(gap) << " shear x " << number(speed) << " contacts\n"
+      << "fix move all nve/sphere\n"
+      << "# columns 2 and 4 of the contacts array: the indenter's force on the particle, x and z\n"
+      << "compute on_particle all reduce sum f_indenter[2] f_indenter[4]\n"
+      << "variable displacement equal " << number(speed) << "*time\n"
+      << "variable lateral equal c_on_particle[1]\nvariable load equal -c_on_particle[2]\n"
+      << "variable x equal x[1]\ncompute spin all property/atom omegay\n"
+      << "variable wy equal c_spin[1]\n"
+      << "timestep " << number(dt) << "\nthermo 0\n"
+      << "fix track all print " << output_interval
+      << " \"${displacement} ${lateral} ${load} ${x} ${wy}\" file rolling_history.txt screen no "
+      << "title \"# displacement[m] lateral_force[N] normal_load[N] particle_x[m] omega_y[rad/s]\"\n"
+      << "run " << steps << "\n";
+  ExportResult r;
+  r.text = out.str();
+  r.warnings = c.warnings;
+  return r;
+}
+
 ExportResult lammps_bed_deck(const ParameterSet& parameters, const BedDeckSetup& bed, bool strict) {
   Collector c{strict, {}};
   const std::size_t n = bed.radii.size();

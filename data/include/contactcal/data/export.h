@@ -37,6 +37,19 @@ ExportResult lammps_impact_deck(const ParameterSet& parameters, double normal_sp
                                 double tangential_speed, double spin, double spin_normal,
                                 double steps_per_collision, bool strict);
 
+// A runnable LAMMPS deck of the rolling protocol (`calibrate simulate rolling` with this parameter
+// file for the substrate and the indenter): the particle between the wall z = 0 and a flat
+// indenter above it, sheared along x at `speed` [m/s] over `travel` [m]. The gap is fixed where
+// each contact carries `normal_load` [N] (solved on the contact law at rest), since LAMMPS cannot
+// load-control a wall/gran plane; in steady rolling the overlaps, and so the load, stay constant.
+// The time step is `steps_per_collision` per normal collision time at that load. Writes
+// rolling_history.txt (indenter displacement, lateral force on the indenter, normal load,
+// particle x, spin about y) every `output_interval` steps. LAMMPS integrates inertia where
+// calibrate's protocol is quasi-static: a warning says when travel / speed is too short for that.
+ExportResult lammps_rolling_deck(const ParameterSet& parameters, double normal_load, double travel,
+                                 double speed, double steps_per_collision, long output_interval,
+                                 bool strict);
+
 // The particle layer of `calibrate bed` at insertion, for the LAMMPS deposit deck.
 struct BedDeckSetup {
   double box_side = 0.0;  // [m], periodic in x and y

@@ -7,6 +7,7 @@
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
+#include <iomanip>
 #include <sstream>
 #include <unistd.h>
 
@@ -269,6 +270,7 @@ TEST(MercuryDpmExport, FragmentsMatchTheGoldenFiles) {
       {"mercurydpm_colloid_probe_plastic.cpp.txt",
        read_parameter_file(std::string(CONTACTCAL_SOURCE_DIR) +
                            "/data/sets/params/colloid_probe_plastic.json")},
+      {"mercurydpm_glass_sphere_hertz_mindlin.cpp.txt", bundled("glass_sphere_on_si_hertz.json")},
       {"mercurydpm_polystyrene_rolling_torsion.cpp.txt",
        bed_file({"sinter.model=none", "rolling.model=linear", "rolling.stiffness=87.8",
                  "rolling.mu=0.01", "rolling.damping=1e-3", "torsion.model=linear",
@@ -302,14 +304,36 @@ TEST(MercuryDpmExport, ConventionsAreConverted) {
   for (const auto& w : sinter.warnings) named = named || w.find("friction limits with adhesion") != std::string::npos;
   EXPECT_TRUE(named);
   EXPECT_THROW(export_parameters(bed_file(), ExportTarget::mercurydpm, true), InputError);
-  // Not mapped yet: refused with the slot named, never approximated.
+  // Hertz: MercuryDPM's E is our E* and its dissipation our Tsuji alpha; Mindlin: its force is
+  // (2/3) 8 G a xi, so G = 3/2 G*. For glass on Si (Table 1) E* = 52.87 GPa and G* = 11.80 GPa
+  // (the chapter's value, 1%).
+  const ParameterSet glass = bundled("glass_sphere_on_si_hertz.json");
+  const ExportResult hertz = export_parameters(glass, ExportTarget::mercurydpm, true);
+  const auto wall = glass.particle_wall();
+  const auto& wall_hertz = std::get<HertzNormal<double>>(wall.normal);
+  const auto& wall_mindlin = std::get<MindlinSliding<double>>(wall.sliding);
+  EXPECT_NEAR(wall_hertz.effective_modulus / 52.87e9, 1.0, 1e-3);
+  EXPECT_NEAR(wall_mindlin.shear_modulus / 11.8e9, 1.0, 0.01);
+  auto printed = [](double x) {
+    std::ostringstream out;
+    out << std::setprecision(10) << x;
+    return out.str();
+  };
+  EXPECT_NE(hertz.text.find("wallContact->setElasticModulus(" + printed(wall_hertz.effective_modulus) + ")"),
+            std::string::npos) << hertz.text;
+  EXPECT_NE(hertz.text.find("wallContact->setDissipation(" + printed(wall_hertz.tsuji_alpha) + ")"),
+            std::string::npos);
+  EXPECT_NE(hertz.text.find("wallContact->setShearModulus(" + printed(1.5 * wall_mindlin.shear_modulus) + ")"),
+            std::string::npos);
+  EXPECT_NE(hertz.text.find("HertzianViscoelasticMindlinSpecies particle;"), std::string::npos);
+  // Not mapped: refused with the slot named, never approximated (no Mindlin species with
+  // adhesion in MercuryDPM).
   try {
-    export_parameters(read_parameter_file(std::string(CONTACTCAL_SOURCE_DIR) +
-                                          "/data/sets/params/glass_sphere_on_si_rolling.json"),
-                      ExportTarget::mercurydpm, false);
-    FAIL() << "hertz exported";
+    export_parameters(bundled("glass_sphere_on_si_rolling.json"), ExportTarget::mercurydpm, false);
+    FAIL() << "mindlin with adhesion exported";
   } catch (const InputError& e) {
-    EXPECT_NE(std::string(e.what()).find("normal.hertz"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("sliding.mindlin with an adhesion"), std::string::npos)
+        << e.what();
   }
 }
 

@@ -127,10 +127,12 @@ std::string lammps_model(const ContactModel<double>& m, double reduced_radius, C
 // adhesion parts, or the sinter species.
 std::string mercury_species(const ContactModel<double>& m) {
   if (m.sinter.index() != 0) return "SinterFrictionSpecies";
-  std::string name = std::holds_alternative<LinearNormal<double>>(m.normal) ? "LinearViscoelastic"
+  std::string name = std::holds_alternative<LinearNormal<double>>(m.normal)  ? "LinearViscoelastic"
+                     : std::holds_alternative<HertzNormal<double>>(m.normal) ? "HertzianViscoelastic"
                                                                              : "LinearPlasticViscoelastic";
   const bool torques = m.rolling.index() != 0 || m.torsion.index() != 0;
-  if (torques) name += "Friction";
+  if (std::holds_alternative<MindlinSliding<double>>(m.sliding)) name += "Mindlin";
+  else if (torques) name += "Friction";
   else if (m.sliding.index() != 0) name += "SlidingFriction";
   if (m.adhesion.index() != 0) name += "ReversibleAdhesive";
   return name + "Species";
@@ -142,10 +144,14 @@ void check_mercury_supported(const ContactModel<double>& m) {
     throw InputError("--to mercurydpm: " + what + " is not exported to MercuryDPM yet; use "
                      "--to json or --to lammps (docs/export.md)");
   };
-  if (std::holds_alternative<HertzNormal<double>>(m.normal)) refuse("normal.hertz");
-  if (!std::holds_alternative<NoSliding<double>>(m.sliding) &&
-      !std::holds_alternative<LinearSliding<double>>(m.sliding))
-    refuse("sliding." + std::string(model_name_of(m.sliding)));
+  if (std::holds_alternative<MindlinDeresiewiczSliding<double>>(m.sliding))
+    refuse("sliding.mindlin_deresiewicz");
+  if (std::holds_alternative<MindlinSliding<double>>(m.sliding)) {
+    // MercuryDPM has no Mindlin species with adhesion, and its MindlinRollingTorsion species
+    // takes no rolling or torsion stiffness.
+    if (m.adhesion.index() != 0) refuse("sliding.mindlin with an adhesion");
+    if (m.rolling.index() != 0 || m.torsion.index() != 0) refuse("sliding.mindlin with rolling or torsion");
+  }
   if (!std::holds_alternative<NoAdhesion<double>>(m.adhesion) &&
       !std::holds_alternative<LinearReversibleAdhesion<double>>(m.adhesion))
     refuse("adhesion." + std::string(model_name_of(m.adhesion)));
@@ -167,6 +173,12 @@ void mercury_setters(std::ostringstream& out, const std::string& call, const Con
   if (const auto* linear = std::get_if<LinearNormal<double>>(&m.normal)) {
     set("setStiffness", number(linear->stiffness), "k^n [N/m]");
     set("setDissipation", number(linear->damping), "gamma^n [N s/m]");
+  } else if (const auto* hertz = std::get_if<HertzNormal<double>>(&m.normal)) {
+    // HertzianViscoelasticInteraction: f = k delta - D sqrt(m_eff k) v_n with k = (4/3) E
+    // sqrt(R_eff delta): E is our E*, and D sqrt(m k) is our Tsuji dashpot with D = alpha.
+    set("setElasticModulus", number(hertz->effective_modulus), "E* [Pa] of this contact");
+    set("setDissipation", number(hertz->tsuji_alpha),
+        "Tsuji alpha [1] (restitution " + number(hertz->restitution) + ")");
   } else {
     const auto& plastic = std::get<LudingPlasticNormal<double>>(m.normal);
     if (plastic.psi != 1.0)
@@ -232,6 +244,17 @@ void mercury_setters(std::ostringstream& out, const std::string& call, const Con
                                   m.torsion.index() != 0))
     c.cannot("friction limits with adhesion: MercuryDPM's Coulomb limits use |f_n| without the "
              "adhesion, ours f_n + f_a (Eq. 11); its limits are lower by mu f_a");
+  if (const auto* mindlin = std::get_if<MindlinSliding<double>>(&m.sliding)) {
+    // MindlinInteraction: f_t = -(2/3) 8 G sqrt(R_eff delta) xi (Di Renzo & Di Maio 2005), ours
+    // -8 G* a xi (Eq. 12): G = 3/2 G*. Its dashpot D sqrt(m_eff 8 G a) is not our constant one.
+    set("setShearModulus", number(1.5 * mindlin->shear_modulus),
+        "3/2 G* [Pa], G* = " + number(mindlin->shear_modulus) + " Pa");
+    if (mindlin->damping != 0.0)
+      c.cannot("sliding.mindlin damping = " + number(mindlin->damping) + " N s/m: MercuryDPM's "
+               "Mindlin dashpot scales with sqrt(m k_t); substitute: none");
+    set("setSlidingDissipation", "0.0", "no tangential dashpot");
+    set("setSlidingFrictionCoefficient", number(mindlin->mu), "mu^l [1]");
+  }
   if (const auto* sliding = std::get_if<LinearSliding<double>>(&m.sliding)) {
     set("setSlidingStiffness", number(sliding->stiffness), "k^l [N/m]");
     set("setSlidingDissipation", number(sliding->damping), "gamma^l [N s/m]");

@@ -1,5 +1,6 @@
 // calibrate run [CAMPAIGN] [-o DIR]: every fit of a campaign, with progress, into DIR.
 #include <chrono>
+#include <csignal>
 #include <iomanip>
 #include <iostream>
 #include <memory>
@@ -13,6 +14,11 @@
 
 namespace contactcal::cli {
 
+namespace {
+volatile std::sig_atomic_t run_stop_requested = 0;
+extern "C" void request_run_stop(int signal_number) { run_stop_requested = signal_number; }
+}  // namespace
+
 void add_run_command(CLI::App& app, Action& action) {
   auto campaign_path = std::make_shared<std::string>(CONTACTCAL_DEFAULT_CAMPAIGN);
   auto output = std::make_shared<std::string>("results");
@@ -24,11 +30,28 @@ void add_run_command(CLI::App& app, Action& action) {
     action = [campaign_path, output]() {
       const auto start = std::chrono::steady_clock::now();
       const Campaign campaign = read_campaign(*campaign_path);
-      const CampaignSummary summary = run_campaign(campaign, *output, [&](const std::string& line) {
-        const double t = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-        std::cerr << "calibrate run: " << std::fixed << std::setprecision(1) << t << " s  " << line
-                  << std::defaultfloat << "\n";
-      });
+      // Ctrl-C or SIGTERM: stop between fits, remove the staging directory, keep the previous
+      // results, exit 128 + signal.
+      run_stop_requested = 0;
+      std::signal(SIGINT, request_run_stop);
+      std::signal(SIGTERM, request_run_stop);
+      CampaignSummary summary;
+      try {
+        summary = run_campaign(
+            campaign, *output,
+            [&](const std::string& line) {
+              const double t =
+                  std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+              std::cerr << "calibrate run: " << std::fixed << std::setprecision(1) << t << " s  "
+                        << line << std::defaultfloat << "\n";
+            },
+            &run_stop_requested);
+      } catch (const CampaignInterrupted& e) {
+        std::cerr << "calibrate run: " << e.what() << "\n";
+        return 128 + static_cast<int>(run_stop_requested);
+      }
+      std::signal(SIGINT, SIG_DFL);
+      std::signal(SIGTERM, SIG_DFL);
       for (const auto& w : summary.warnings) std::cerr << "calibrate: warning: " << w << "\n";
       std::cout << "wrote " << summary.written.size() << " files to " << *output << "/ ("
                 << summary.fits.size() << " fits): parameters.json, bed_parameters.json, fits.csv, report.md, report.html, "

@@ -6,6 +6,7 @@
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <map>
 #include <sstream>
 #include <sys/wait.h>
 #include <unistd.h>
@@ -17,14 +18,22 @@ struct CommandResult {
   std::string output;  // stdout and stderr
 };
 
-CommandResult calibrate(const std::string& arguments) {
-  const std::string command = std::string(CONTACTCAL_CALIBRATE) + " " + arguments + " 2>&1";
+CommandResult run_shell(const std::string& command) {
   FILE* pipe = popen(command.c_str(), "r");
   std::string output;
   std::array<char, 4096> buffer;
   while (std::size_t n = fread(buffer.data(), 1, buffer.size(), pipe)) output.append(buffer.data(), n);
   const int status = pclose(pipe);
   return {WIFEXITED(status) ? WEXITSTATUS(status) : -1, output};
+}
+
+CommandResult calibrate(const std::string& arguments) {
+  return run_shell(std::string(CONTACTCAL_CALIBRATE) + " " + arguments + " 2>&1");
+}
+
+// `script` run by sh (for limits and signal dispositions set before exec), stderr included.
+CommandResult calibrate_in_shell(const std::string& script) {
+  return run_shell("sh -c '" + script + "' 2>&1");
 }
 
 // A scratch directory of this test process: ctest runs tests in parallel processes.
@@ -175,6 +184,61 @@ TEST(Cli, RunWritesEveryResultFileAndReplacesThePreviousResultsOnlyAtTheEnd) {
                                       out + "/bed");
   EXPECT_EQ(bed.code, 0) << bed.output;
   EXPECT_TRUE(std::filesystem::exists(out + "/bed/timeseries.csv")) << bed.output;
+}
+
+// Every file under `dir` with its bytes.
+std::map<std::string, std::string> snapshot(const std::string& dir) {
+  std::map<std::string, std::string> files;
+  for (const auto& entry : std::filesystem::recursive_directory_iterator(dir)) {
+    if (!entry.is_regular_file()) continue;
+    std::ifstream in(entry.path(), std::ios::binary);
+    std::stringstream bytes;
+    bytes << in.rdbuf();
+    files[std::filesystem::relative(entry.path(), dir).string()] = bytes.str();
+  }
+  return files;
+}
+
+// Issue 7: a run interrupted half-way (SIGINT once the tenth of 20 fits has started; the plots
+// take the next ~2 s) and a run that hits a full disk (a 4 KB file-size limit with SIGXFSZ
+// ignored, so writes fail with EFBIG as on a full disk) leave the earlier results byte for byte,
+// and no staging directory behind.
+TEST(Cli, InterruptedOrFullDiskRunLeavesThePreviousResultsByteForByte) {
+  const std::string out = scratch_dir() + "/contactcal_kept";
+  std::filesystem::remove_all(out);
+  const std::string campaign = std::string(CONTACTCAL_SOURCE_DIR) + "/data/sets/campaign.json";
+  ASSERT_EQ(calibrate("run " + campaign + " -o " + out).code, 0);
+  const auto before = snapshot(out);
+  ASSERT_GT(before.size(), 40u);
+  const std::string log = scratch_dir() + "/contactcal_kept.log";
+  const std::string interrupted =
+      "sh -c '" + std::string(CONTACTCAL_CALIBRATE) + " run " + campaign + " -o " + out +
+      " >/dev/null 2>" + log + " & pid=$!; until grep -q \"\\[10/20\\]\" " + log +
+      "; do sleep 0.01; done; kill -INT $pid; wait $pid; echo $?'";
+  FILE* pipe = popen(interrupted.c_str(), "r");
+  char code[16] = {0};
+  ASSERT_NE(fgets(code, sizeof code, pipe), nullptr);
+  pclose(pipe);
+  EXPECT_EQ(std::atoi(code), 130);
+  std::ifstream log_file(log);
+  std::stringstream log_text;
+  log_text << log_file.rdbuf();
+  EXPECT_NE(log_text.str().find("interrupted: " + out + " keeps the previous results unchanged"),
+            std::string::npos) << log_text.str();
+  EXPECT_TRUE(snapshot(out) == before) << "the interrupted run changed " << out;
+  EXPECT_FALSE(std::filesystem::exists(out + ".partial"));
+  EXPECT_FALSE(std::filesystem::exists(out + ".previous"));
+
+  const CommandResult full = calibrate_in_shell("trap \"\" XFSZ; ulimit -f 8; exec " +
+                                                std::string(CONTACTCAL_CALIBRATE) + " run " +
+                                                campaign + " -o " + out);
+  EXPECT_EQ(full.code, 1) << full.output;
+  EXPECT_NE(full.output.find("File too large; the previous file is kept (a full disk?); " + out +
+                             " keeps the previous results unchanged"),
+            std::string::npos)
+      << full.output;
+  EXPECT_TRUE(snapshot(out) == before) << "the run on a full disk changed " << out;
+  EXPECT_FALSE(std::filesystem::exists(out + ".partial"));
 }
 
 TEST(Cli, BedStopsOnSigtermWithARestartFileAndContinuesFromIt) {

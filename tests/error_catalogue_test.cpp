@@ -18,6 +18,7 @@ struct Case {
   std::string title, command, suffix, message;
   bool has_file = false;
   std::string input;
+  int exit_code = 2;  // 2 bad input, 1 the work failed (the catalogue's "Exit code N:")
 };
 
 std::vector<Case> read_catalogue() {
@@ -39,7 +40,8 @@ std::vector<Case> read_catalogue() {
       c.has_file = true;
       c.suffix = line.substr(6, line.find(')') - 6);
       block = line.find("empty") != std::string::npos ? none : input;
-    } else if (line == "Exit code 2:") {
+    } else if (line == "Exit code 2:" || line == "Exit code 1:") {
+      cases.back().exit_code = line[10] - '0';
       block = message;
     } else if (line.rfind("    ", 0) == 0) {
       std::string& target = block == input ? cases.back().input : cases.back().message;
@@ -55,9 +57,11 @@ void replace_all(std::string& text, const std::string& from, const std::string& 
     text.replace(at, from.size(), to);
 }
 
-TEST(ErrorCatalogue, EveryCaseExitsTwoWithItsMessage) {
+TEST(ErrorCatalogue, EveryCaseExitsWithItsCodeAndMessage) {
   const std::vector<Case> cases = read_catalogue();
-  ASSERT_GE(cases.size(), 30u) << "issue 7 asks for at least 30 malformed inputs";
+  std::size_t malformed = 0;
+  for (const auto& c : cases) malformed += c.exit_code == 2;
+  ASSERT_GE(malformed, 30u) << "issue 7 asks for at least 30 malformed inputs";
   const std::string root = ::testing::TempDir() + "/contactcal_errors_" + std::to_string(::getpid());
   const std::string params =
       std::string(CONTACTCAL_SOURCE_DIR) + "/data/sets/params/glass_sphere_on_si_hertz.json";
@@ -83,7 +87,7 @@ TEST(ErrorCatalogue, EveryCaseExitsTwoWithItsMessage) {
     replace_all(output, file, "FILE");
     replace_all(output, dir, "DIR");
     replace_all(output, params, "PARAMS");
-    EXPECT_TRUE(WIFEXITED(status) && WEXITSTATUS(status) == 2) << c.title << ": " << output;
+    EXPECT_TRUE(WIFEXITED(status) && WEXITSTATUS(status) == c.exit_code) << c.title << ": " << output;
     EXPECT_EQ(output, c.message) << c.title;
     // Bad input never leaves an output behind.
     EXPECT_FALSE(std::filesystem::exists(dir + "/out")) << c.title;

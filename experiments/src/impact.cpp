@@ -73,10 +73,35 @@ Curve simulate_impact(const ParameterSet& parameters, const ImpactConfig& config
   // never separate: the run then ends with the particle captured).
   const double time_limit = gap / config.normal_speed + 20.0 * dt * config.steps_per_collision;
   double previous_overlap = system.contacts().front().geometry.overlap;
+  // Energy check: with fixed walls nothing does work on the particles but the contact, whose
+  // springs and dashpots only store and dissipate, and adhesion, which can add at most its force
+  // times the approach. Kinetic energy above that (5% for the integrator's O(dt^2) exchange with
+  // the springs) means a spring is integrated unstably, e.g. a rolling or torsion spring stiffer
+  // than the normal one that sets the time step.
+  auto kinetic_energy = [&]() {
+    double energy = 0.0;
+    for (const auto& s : system.spheres())
+      if (s.free)
+        energy += 0.5 * s.mass * s.velocity.squaredNorm() +
+                  0.5 * s.moment_of_inertia * s.spin.squaredNorm();
+    return energy;
+  };
+  const double initial_energy = kinetic_energy();
+  double adhesion_work = 0.0;
   while (system.time() < time_limit) {
     system.step();
     const auto& contact = system.contacts().front();
     const double overlap = contact.geometry.overlap;
+    adhesion_work += contact.last.adhesion * std::max(0.0, overlap - previous_overlap);
+    const double energy = kinetic_energy();
+    if (energy > 1.05 * initial_energy + adhesion_work)
+      throw Error("simulation became unstable at t = " + detail::format_number(system.time()) +
+                  " s (step " + std::to_string(std::lround(system.time() / dt)) + ", overlap " +
+                  detail::format_number(overlap) + " m): the kinetic energy grew to " +
+                  detail::format_number(energy / initial_energy) +
+                  " times its initial value with nothing doing work on the particle; raise "
+                  "protocol.steps_per_collision or lower the sliding, rolling or torsion stiffness "
+                  "(the time step follows the normal collision time only)");
     const bool touching = overlap > 0.0;
     // Touch and release times interpolated linearly within the step where the overlap crosses 0.
     if (touching && contact_start < 0.0)

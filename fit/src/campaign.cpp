@@ -149,8 +149,27 @@ Campaign parse_campaign(const std::string& text, const std::filesystem::path& pa
   return c;
 }
 
+namespace {
+// Removes the staging directory unless the run got as far as swapping it into place.
+struct StagingGuard {
+  std::filesystem::path path;
+  bool keep = false;
+  ~StagingGuard() {
+    if (keep) return;
+    std::error_code ignored;
+    std::filesystem::remove_all(path, ignored);
+  }
+};
+}  // namespace
+
 CampaignSummary run_campaign(const Campaign& campaign, const std::filesystem::path& output,
-                             const std::function<void(const std::string&)>& progress) {
+                             const std::function<void(const std::string&)>& progress,
+                             const volatile std::sig_atomic_t* stop) {
+  auto check_stop = [&]() {
+    if (stop && *stop)
+      throw CampaignInterrupted("interrupted: " + output.string() +
+                                " keeps the previous results unchanged");
+  };
   CampaignSummary summary;
   // Everything goes to a fresh directory beside the output, renamed into place at the end: an
   // interrupted or failed run leaves the previous results as they were.
@@ -158,10 +177,16 @@ CampaignSummary run_campaign(const Campaign& campaign, const std::filesystem::pa
   std::filesystem::create_directories(parent);
   const auto staging = parent / (output.filename().string() + ".partial");
   std::filesystem::remove_all(staging);
+  StagingGuard guard{staging};
   std::filesystem::create_directories(staging / "curves");
   std::filesystem::create_directories(staging / "plots");
   auto record = [&](const std::string& relative, const std::string& content) {
-    write_file_atomically(staging / relative, content);
+    try {
+      write_file_atomically(staging / relative, content);
+    } catch (const Error& e) {
+      throw Error(std::string(e.what()) + " (a full disk?); " + output.string() +
+                  " keeps the previous results unchanged");
+    }
     summary.written.push_back(relative);
   };
 
@@ -172,6 +197,7 @@ CampaignSummary run_campaign(const Campaign& campaign, const std::filesystem::pa
     ++index;
     std::ostringstream line;
     line << "[" << index << "/" << campaign.fits.size() << "] " << fit.name << " (" << fit.model << ")";
+    check_stop();
     progress(line.str());
     std::vector<Table> tables;
     for (const auto& file : fit.files) tables.push_back(read_table(file.string()));
@@ -229,6 +255,7 @@ CampaignSummary run_campaign(const Campaign& campaign, const std::filesystem::pa
       spec.series.push_back(p);
     }
     record("curves/" + fit.name + ".csv", curve.str());
+    check_stop();
     std::string error;
     if (plot_png_and_svg(spec, staging / "plots" / fit.name, error)) {
       summary.written.push_back("plots/" + fit.name + ".png");
@@ -349,11 +376,13 @@ CampaignSummary run_campaign(const Campaign& campaign, const std::filesystem::pa
   record("report.md", md.str());
   record("report.html", html.str());
 
-  // Swap the staging directory into place.
+  // Swap the staging directory into place (a signal from here on waits for the swap).
+  check_stop();
   const auto previous = parent / (output.filename().string() + ".previous");
   std::filesystem::remove_all(previous);
   if (std::filesystem::exists(output)) std::filesystem::rename(output, previous);
   std::filesystem::rename(staging, output);
+  guard.keep = true;
   std::filesystem::remove_all(previous);
   return summary;
 }

@@ -10,12 +10,14 @@
 // Paths are relative to the campaign file.
 #pragma once
 
+#include <csignal>
 #include <filesystem>
 #include <functional>
 #include <map>
 #include <string>
 #include <vector>
 
+#include "contactcal/contact/error.h"
 #include "contactcal/fit/models.h"
 
 namespace contactcal {
@@ -61,7 +63,16 @@ struct CampaignSummary {
 // Runs every fit and writes, into `output` (replaced only once everything is written):
 // parameters.json, fits.csv, curves/NAME.csv, plots/NAME.png|svg, report.md, report.html.
 // `progress` receives one line per step.
+// Raised by run_campaign when *stop became non-zero (a signal): nothing in `output` was touched.
+struct CampaignInterrupted : Error {
+  using Error::Error;
+};
+
+// `stop` (optional): polled before each fit, each plot and the final swap; when non-zero the run
+// ends with CampaignInterrupted. On any failure the staging directory is removed and `output`
+// keeps the previous results byte for byte.
 CampaignSummary run_campaign(const Campaign& campaign, const std::filesystem::path& output,
-                             const std::function<void(const std::string&)>& progress);
+                             const std::function<void(const std::string&)>& progress,
+                             const volatile std::sig_atomic_t* stop = nullptr);
 
 }  // namespace contactcal

@@ -6,6 +6,7 @@
 #include <sstream>
 
 #include "commands.h"
+#include "contactcal/data/units.h"
 #include "contactcal/contact/error.h"
 #include "contactcal/data/table.h"
 #include "contactcal/fit/models.h"
@@ -76,7 +77,36 @@ struct FitCommandOptions {
   bool pull_off = false;
   std::string loss = "none";
   double loss_scale = 1.0;
+  std::vector<std::string> start, bounds;
+  int max_iterations = 200;
 };
+
+// NAME=VALUE (SI) for --start, NAME=LOW:HIGH for --bounds.
+void parse_start_and_bounds(const std::vector<std::string>& start,
+                            const std::vector<std::string>& bounds, FitOptions& options) {
+  auto split = [](const std::string& text, char at, const std::string& option,
+                  const std::string& expected) {
+    const auto k = text.find(at);
+    if (k == std::string::npos || k == 0)
+      throw InputError(option + " " + text + ": expected " + expected);
+    return std::make_pair(text.substr(0, k), text.substr(k + 1));
+  };
+  auto number = [](const std::string& text, const std::string& option, const std::string& item) {
+    double value = 0.0;
+    if (!parse_double(text, value))
+      throw InputError(option + " " + item + ": expected a number in SI units, found \"" + text + "\"");
+    return value;
+  };
+  for (const auto& item : start) {
+    const auto [name, value] = split(item, '=', "--start", "NAME=VALUE (SI)");
+    options.start[name] = number(value, "--start", item);
+  }
+  for (const auto& item : bounds) {
+    const auto [name, range] = split(item, '=', "--bounds", "NAME=LOW:HIGH (SI)");
+    const auto [low, high] = split(range, ':', "--bounds", "NAME=LOW:HIGH (SI)");
+    options.bounds[name] = {number(low, "--bounds", item), number(high, "--bounds", item)};
+  }
+}
 
 }  // namespace
 
@@ -107,23 +137,29 @@ void add_fit_command(CLI::App& app, Action& action) {
   fit->add_option("--loss", options->loss, "robust loss: none, huber, cauchy (default none)");
   fit->add_option("--loss-scale", options->loss_scale,
                   "residual size where the robust loss starts to downweight (data units, SI)");
+  fit->add_option("--start", options->start, "NAME=VALUE: starting value of a parameter (SI)");
+  fit->add_option("--bounds", options->bounds, "NAME=LOW:HIGH: bounds of a parameter (SI)");
+  fit->add_option("--max-iterations", options->max_iterations, "solver iterations (default 200)")
+      ->check(CLI::Range(1, 100000));
   fit->callback([options, &action]() {
     action = [options]() {
       std::vector<Table> tables;
       for (const auto& f : options->files) tables.push_back(read_table(f));
-      const FitOutput output =
-          fit_model(options->model, tables,
-                    fit_settings(options->lambda, options->pull_off, options->loss, options->loss_scale));
-      for (const auto& w : output.result.warnings) std::cerr << "calibrate: warning: " << w << "\n";
+      FitSettings settings =
+          fit_settings(options->lambda, options->pull_off, options->loss, options->loss_scale);
+      parse_start_and_bounds(options->start, options->bounds, settings.options);
+      settings.options.max_iterations = options->max_iterations;
+      const FitOutput output = fit_model(options->model, tables, settings);
+      for (const auto& w : output.result.warnings)
+        if (output.result.converged || w.find("did not converge") == std::string::npos)
+          std::cerr << "calibrate: warning: " << w << "\n";
       if (options->json)
         std::cout << fit_json(output).dump(2) << "\n";
       else
         std::cout << fit_table_text(output);
       if (!output.result.converged) {
-        std::cerr << "calibrate: failed: " << output.result.model << " did not converge: "
-                  << output.result.solver_message
-                  << "; try other starting values or bounds (a parameter the data cannot decide "
-                     "shows as a correlation near +-1)\n";
+        std::cerr << "calibrate: failed: " << output.result.model << " did not converge ("
+                  << output.result.solver_message << "); " << output.result.diagnosis << "\n";
         return 1;
       }
       return 0;

@@ -194,6 +194,46 @@ TEST(FitModifiedFrenkel, FitRecoversTauAndIsComparedWithFrenkelOnTheChaptersSet)
   EXPECT_LT(std::abs(frenkel.aic - modified.aic), 2.0);
 }
 
+TEST(FitOptions, StartAndBoundsReplaceTheModelsAndANonConvergedFitNamesItsParameter) {
+  const Table neck = read_table(std::string(CONTACTCAL_SOURCE_DIR) + "/data/sets/neck_radius_110C.csv");
+  FitSettings settings;
+  // Unbounded, Frenkel's tau is 642 s on this set; bounded to [700, 800] it stops on 700 exactly
+  // and says so.
+  settings.options.bounds["tau"] = {700.0, 800.0};
+  FitResult r = fit_model("frenkel", {neck}, settings).result;
+  EXPECT_EQ(r.value("tau"), 700.0);
+  bool on_bound = false;
+  for (const auto& w : r.warnings) on_bound = on_bound || w.find("tau = 700 s sits on its bound") != std::string::npos;
+  EXPECT_TRUE(on_bound);
+  // A start outside the bounds, and a name the model lacks, are input errors.
+  settings.options.start["tau"] = 900.0;
+  EXPECT_THROW(fit_model("frenkel", {neck}, settings), InputError);
+  FitSettings typo;
+  typo.options.start["tau2"] = 1.0;
+  EXPECT_THROW(fit_model("frenkel", {neck}, typo), InputError);
+  // One iteration from a start 3x too high does not converge: the diagnosis names the parameter
+  // that moved furthest (in units of the model's own start), its start and where it went, and
+  // what to give. Frenkel has tau only; in the power law tau and n are 0.96 correlated, and n
+  // moves furthest (1 -> 2.02).
+  FitSettings short_run;
+  short_run.options.start["tau"] = 2000.0;
+  short_run.options.max_iterations = 1;
+  r = fit_model("frenkel", {neck}, short_run).result;
+  EXPECT_FALSE(r.converged);
+  EXPECT_EQ(r.diagnosis.rfind("tau moved furthest, from 2000 to ", 0), 0u) << r.diagnosis;
+  EXPECT_NE(r.diagnosis.find("--start tau=VALUE"), std::string::npos);
+  r = fit_model("sinter", {neck}, short_run).result;
+  EXPECT_FALSE(r.converged);
+  EXPECT_EQ(r.diagnosis.rfind("n moved furthest, from 1 to ", 0), 0u) << r.diagnosis;
+  // From that start without the cap on iterations it converges to the default fit's values.
+  short_run.options.max_iterations = 200;
+  const FitResult from_far = fit_model("sinter", {neck}, short_run).result;
+  const FitResult plain = fit_model("sinter", {neck}, FitSettings{}).result;
+  ASSERT_TRUE(from_far.converged);
+  EXPECT_NEAR(from_far.value("tau") / plain.value("tau"), 1.0, 1e-6);
+  EXPECT_NEAR(from_far.value("n") / plain.value("n"), 1.0, 1e-6);
+}
+
 TEST(FitUncertainty, SixtyEightPercentIntervalsCoverTheTrueMuAsOftenAsTheyShould) {
   // 200 noise realisations of a Coulomb set (mu = 0.3, f_a = 10 uN, 40 loads 5..100 uN, sigma
   // 1 uN, unweighted). A 68% interval that covers 60..76% of the time: the binomial standard

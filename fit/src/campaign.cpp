@@ -89,6 +89,32 @@ Campaign parse_campaign(const std::string& text, const std::filesystem::path& pa
         throw InputError(at + ".pull_off: expected true or false, found " + f["pull_off"].dump());
       fit.settings.pull_off = f["pull_off"].get<bool>();
     }
+    // Starting values and bounds by parameter name, SI: {"tau": 600}, {"tau": [1, 1e4]}.
+    if (f.contains("start")) {
+      if (!f["start"].is_object())
+        throw InputError(at + ".start: expected {\"parameter\": number (SI)}, found " + f["start"].dump());
+      for (const auto& [name, value] : f["start"].items()) {
+        if (!value.is_number())
+          throw InputError(at + ".start." + name + ": expected a number (SI), found " + value.dump());
+        fit.settings.options.start[name] = value.get<double>();
+      }
+    }
+    if (f.contains("bounds")) {
+      if (!f["bounds"].is_object())
+        throw InputError(at + ".bounds: expected {\"parameter\": [low, high] (SI)}, found " +
+                         f["bounds"].dump());
+      for (const auto& [name, range] : f["bounds"].items()) {
+        if (!range.is_array() || range.size() != 2 || !range[0].is_number() || !range[1].is_number())
+          throw InputError(at + ".bounds." + name + ": expected [low, high] (SI), found " + range.dump());
+        fit.settings.options.bounds[name] = {range[0].get<double>(), range[1].get<double>()};
+      }
+    }
+    if (f.contains("max_iterations")) {
+      if (!f["max_iterations"].is_number_integer() || f["max_iterations"].get<long>() < 1)
+        throw InputError(at + ".max_iterations: expected a whole number >= 1, found " +
+                         f["max_iterations"].dump());
+      fit.settings.options.max_iterations = f["max_iterations"].get<int>();
+    }
     if (!f.contains("files") || !f["files"].is_array() || f["files"].empty())
       throw InputError(at + ".files: expected a non-empty array of CSV file names");
     for (const auto& file : f["files"]) {

@@ -6,6 +6,7 @@
 #include <cmath>
 
 #include "contactcal/contact/error.h"
+#include "contactcal/contact/parameters.h"
 
 namespace contactcal {
 
@@ -48,6 +49,28 @@ FitProblem::FitProblem(std::string model, std::vector<FitParameter> parameters,
 
 FitResult FitProblem::solve(const FitOptions& options) {
   const int n = static_cast<int>(parameters_.size());
+  // The user's bounds and start replace the model's (names this problem lacks are for another
+  // part of a side-by-side fit; fit_model checks that every name exists somewhere).
+  for (int k = 0; k < n; ++k) {
+    auto& p = parameters_[static_cast<std::size_t>(k)];
+    if (const auto b = options.bounds.find(p.name); b != options.bounds.end()) {
+      if (!(b->second.first < b->second.second))
+        throw InputError("bounds of " + p.name + ": expected LOW < HIGH, found " +
+                         detail::format_number(b->second.first) + " and " +
+                         detail::format_number(b->second.second) + " " + p.unit);
+      p.lower = b->second.first;
+      p.upper = b->second.second;
+    }
+    if (const auto s = options.start.find(p.name); s != options.start.end()) p.initial = s->second;
+    if (!(p.initial >= p.lower && p.initial <= p.upper)) {
+      if (options.start.count(p.name))
+        throw InputError("start of " + p.name + " = " + detail::format_number(p.initial) + " " +
+                         p.unit + ": expected a value within its bounds [" +
+                         detail::format_number(p.lower) + ", " + detail::format_number(p.upper) + "]");
+      p.initial = std::clamp(p.initial, p.lower, p.upper);  // the model's start, moved inside
+    }
+    scaled_[static_cast<std::size_t>(k)] = p.initial / scales_[static_cast<std::size_t>(k)];
+  }
   // Unweighted data: residuals in units of their starting rms, so that the solver's tolerances
   // mean the same for a neck radius in metres as for a friction coefficient. Weighted residuals
   // are already in units of sigma.
@@ -178,12 +201,32 @@ FitResult FitProblem::solve(const FitOptions& options) {
     const double v = result.values[k];
     if ((std::isfinite(p.lower) && std::abs(v - p.lower) <= 1e-9 * std::max(std::abs(p.lower), 1e-300)) ||
         (std::isfinite(p.upper) && std::abs(v - p.upper) <= 1e-9 * std::abs(p.upper)))
-      result.warnings.push_back(model_ + ": " + p.name + " = " + std::to_string(v) + " " + p.unit +
+      result.warnings.push_back(model_ + ": " + p.name + " = " + detail::format_number(v) + " " + p.unit +
                                 " sits on its bound: the data do not determine it; its standard "
                                 "error is not meaningful");
   }
-  if (!result.converged)
-    result.warnings.push_back(model_ + ": the fit did not converge (" + summary.message + ")");
+  if (!result.converged) {
+    // Name the parameter that moved furthest from its start (in units of its start): the one to
+    // give a better start or bounds.
+    int worst = 0;
+    double largest = -1.0;
+    for (int k = 0; k < n; ++k) {
+      const auto& p = parameters_[static_cast<std::size_t>(k)];
+      const double change = std::abs(result.values[k] - p.initial) / scales_[static_cast<std::size_t>(k)];
+      if (change > largest) {
+        largest = change;
+        worst = k;
+      }
+    }
+    const auto& p = parameters_[static_cast<std::size_t>(worst)];
+    result.diagnosis = p.name + " moved furthest, from " + detail::format_number(p.initial) +
+                       " to " + detail::format_number(result.values[worst]) +
+                       (p.unit == "1" ? "" : " " + p.unit) + ": give it a start nearer the data (--start " + p.name +
+                       "=VALUE, or \"start\" in a campaign) or bounds (--bounds " + p.name +
+                       "=LOW:HIGH, or \"bounds\")";
+    result.warnings.push_back(model_ + ": the fit did not converge (" + summary.message + "); " +
+                              result.diagnosis);
+  }
   return result;
 }
 

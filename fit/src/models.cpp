@@ -199,7 +199,10 @@ FitResult side_by_side(const std::string& model, const std::vector<FitResult>& p
     out.warnings.insert(out.warnings.end(), r.warnings.begin(), r.warnings.end());
     out.residuals.insert(out.residuals.end(), r.residuals.begin(), r.residuals.end());
     unweighted += r.rmse * r.rmse * static_cast<double>(r.n_points);
-    if (!r.converged) out.solver_message = r.solver_message;
+    if (!r.converged) {
+      out.solver_message = r.solver_message;
+      out.diagnosis = r.diagnosis;
+    }
     at += m;
   }
   out.rmse = std::sqrt(unweighted / static_cast<double>(out.n_points));
@@ -517,8 +520,9 @@ const std::vector<std::string>& fit_model_names() {
   return names;
 }
 
-FitOutput fit_model(const std::string& model, const std::vector<Table>& tables,
-                    const FitSettings& settings) {
+namespace {
+FitOutput dispatch_fit(const std::string& model, const std::vector<Table>& tables,
+                       const FitSettings& settings) {
   if (model == "coulomb")
     return friction_line(single(tables, model), "coulomb", "mu", "f_adhesion", settings);
   if (model == "rolling") return fit_rolling(single(tables, model), settings);
@@ -538,6 +542,24 @@ FitOutput fit_model(const std::string& model, const std::vector<Table>& tables,
   std::string known;
   for (const auto& n : fit_model_names()) known += (known.empty() ? "" : ", ") + n;
   throw InputError("unknown fit model \"" + model + "\": expected one of " + known);
+}
+}  // namespace
+
+FitOutput fit_model(const std::string& model, const std::vector<Table>& tables,
+                    const FitSettings& settings) {
+  FitOutput out = dispatch_fit(model, tables, settings);
+  // A start or bounds for a parameter the model does not have is a typo, not a no-op.
+  auto check = [&](const std::string& name, const char* what) {
+    for (const auto& p : out.result.parameters)
+      if (p.name == name) return;
+    std::string names;
+    for (const auto& p : out.result.parameters) names += (names.empty() ? "" : ", ") + p.name;
+    throw InputError(std::string(what) + " " + name + ": the " + model +
+                     " fit has no such parameter; its parameters are " + names);
+  };
+  for (const auto& [name, value] : settings.options.start) check(name, "--start");
+  for (const auto& [name, range] : settings.options.bounds) check(name, "--bounds");
+  return out;
 }
 
 }  // namespace contactcal

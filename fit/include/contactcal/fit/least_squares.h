@@ -15,6 +15,7 @@
 #include <Eigen/Core>
 #include <array>
 #include <limits>
+#include <map>
 #include <memory>
 #include <string>
 #include <vector>
@@ -42,6 +43,10 @@ struct FitOptions {
   // (after dividing by sigma when sigmas are given).
   double loss_scale = 1.0;
   int max_iterations = 200;
+  // By parameter name, SI: a starting value and bounds replacing the model's own (fit_model
+  // refuses names the model does not have).
+  std::map<std::string, double> start;
+  std::map<std::string, std::pair<double, double>> bounds;
 };
 
 struct FitResult {
@@ -59,6 +64,7 @@ struct FitResult {
   bool converged = false;
   bool rank_deficient = false;
   std::string solver_message;
+  std::string diagnosis;  // when not converged: which parameter, and what to try
   std::vector<std::string> warnings;
   std::vector<double> residuals;  // unweighted, one per point
 

@@ -2,6 +2,8 @@
 // + torsion) and a 10^5-step two-body replay. Targets: < 50 ns per evaluation, < 20 ms per replay.
 #include <benchmark/benchmark.h>
 
+#include <vector>
+
 #include "contactcal/experiments/integrator.h"
 
 namespace contactcal {
@@ -37,6 +39,34 @@ void BM_FullContactEvaluation(benchmark::State& state) {
   }
 }
 BENCHMARK(BM_FullContactEvaluation);
+
+// The same evaluation over 1024 independent contacts, each with its own history, as a DEM force
+// loop sees them: the time per contact when the evaluations can overlap (throughput), where the
+// single-contact case above measures the latency of one contact's history chain step to step.
+void BM_FullContactEvaluationThroughput(benchmark::State& state) {
+  const auto model = full_model();
+  constexpr int kContacts = 1024;
+  std::vector<ContactState<double>> history(kContacts);
+  std::vector<V> centres(kContacts);
+  for (int c = 0; c < kContacts; ++c)
+    centres[c] = V(0.1e-6 + 1e-9 * (c % 17), 0.2e-6 - 1e-9 * (c % 13), 16.99e-6 + 1e-10 * (c % 7));
+  const V rj(0, 0, 0), vi(1e-3, -2e-3, -1e-3), wi(10, -20, 30), vj = V::Zero(), wj(-5, 2, 1);
+  double sink = 0;
+  for (auto _ : state) {
+    for (int c = 0; c < kContacts; ++c) {
+      const auto g = sphere_sphere_geometry<double>(centres[c], 8.5e-6, 1e-11, rj, 8.5e-6, 1e-11);
+      const auto k = contact_kinematics<double>(g, vi, wi, vj, wj);
+      const auto f = model.evaluate(g, k, history[c], 1e-9);
+      sink += f.force_on_i.x();
+    }
+    benchmark::DoNotOptimize(sink);
+  }
+  state.SetItemsProcessed(state.iterations() * kContacts);
+  state.counters["ns_per_contact"] = benchmark::Counter(
+      static_cast<double>(state.iterations()) * kContacts,
+      benchmark::Counter::kIsRate | benchmark::Counter::kInvert);
+}
+BENCHMARK(BM_FullContactEvaluationThroughput);
 
 // 10^5 velocity-Verlet steps of a sphere held on a wall by a load-controlled flat indenter and
 // sheared sideways: two contacts with the full model per step.

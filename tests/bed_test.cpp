@@ -43,6 +43,13 @@ BedConfig small_bed(double particles) {
 
 double last(const Curve& c, const std::string& column) { return c.column(column).values.back(); }
 
+// Linear interpolation of y(x) at x0 (x increasing).
+double interpolate(const std::vector<double>& x, const std::vector<double>& y, double x0) {
+  for (std::size_t k = 1; k < x.size(); ++k)
+    if (x0 <= x[k]) return y[k - 1] + (y[k] - y[k - 1]) * (x0 - x[k - 1]) / (x[k] - x[k - 1]);
+  return y.back();
+}
+
 // A gas of `n` particles in a periodic box without walls or gravity, with random velocities of
 // zero sum: collisions with adhesion and friction, nothing from outside.
 Bed periodic_gas(std::size_t n, int threads) {
@@ -230,6 +237,61 @@ TEST(Bed, SinteredBedShrinksAndIndentsStiffer) {
   std::filesystem::remove_all(dir);
 }
 
+TEST(Bed, LaterallyFreeBedSintersAsTheSingleContactProtocol) {
+  // Issue 5: the bed's mean neck against the single-contact sinter protocol before the plateau.
+  // 200 particles, tau = 33.3 s (plateau of a free contact at 5.55 s), 4 s of sintering, in the
+  // chapter's fixed periodic box and with the box following the layer (bed.lateral_relaxation =
+  // 1e-4 s, one time step). The like-for-like statistic is the mean over the contacts that
+  // touched when sintering began (as old as the protocol's contact); the mean over all contacts
+  // also counts the young necks of contacts that close later (coordination 5.1 -> 6.2).
+  const ParameterSet p = bed_contact({"sinter.tau=33.3"});
+  SinterConfig protocol = testing::with_defaults<SinterConfig>();
+  protocol.start_temperature = protocol.end_temperature = protocol.hold_temperature;
+  protocol.hold_time = 4.0;
+  protocol.time_step = 0.01;
+  protocol.output_interval = 0.5;
+  const Curve single = simulate_sinter(p, protocol);
+  const auto dir = scratch("lateral");
+  BedRunOptions options;
+  options.output = dir;
+  options.write_vtk = false;
+  double fixed_stress = 0.0, free_stress = 0.0;
+  for (const double relaxation : {0.0, 1e-4}) {
+    BedConfig config = small_bed(200);
+    config.sinter_time = 4.0;
+    config.output_interval = 0.5;
+    config.lateral_relaxation = relaxation;
+    BedRun run(p, config, {Stage::deposit, Stage::sinter});
+    ASSERT_EQ(run_bed(run, options), BedRunStatus::finished);
+    const auto& stage = run.timeseries.column("stage").values;
+    const auto& stage_time = run.timeseries.column("stage_time").values;
+    const auto& neck = run.timeseries.column("neck_radius_mean").values;
+    const auto& old_neck = run.timeseries.column("neck_radius_mean_since_sinter").values;
+    const auto& stress = run.timeseries.column("lateral_stress").values;
+    for (std::size_t r = 0; r < stage.size(); ++r) {
+      if (stage[r] != 1.0 || stage_time[r] < 0.25) continue;
+      const double expected = interpolate(single.column("time").values,
+                                          single.column("neck_radius").values, stage_time[r]);
+      std::cout << "lateral_relaxation " << relaxation << " s, t = " << stage_time[r]
+                << " s: bed / single-contact neck, contacts since the start "
+                << old_neck[r] / expected << ", all contacts " << neck[r] / expected
+                << "; lateral stress " << stress[r] << " Pa\n";
+      (relaxation > 0.0 ? free_stress : fixed_stress) += stress[r] / 8.0;  // mean of 8 rows
+      if (relaxation > 0.0) {
+        // Laterally free: within the issue's 5% (measured: 1.2% at most).
+        EXPECT_NEAR(old_neck[r] / expected, 1.0, 0.05) << "t = " << stage_time[r] << " s";
+      } else {
+        // Fixed box: sintering pulls the layer into lateral tension, which slows the necks
+        // (Eq. 13's rate is f_ep / f_a): constrained sintering, measured 13-17% behind.
+        EXPECT_LT(old_neck[r] / expected, 0.95) << "t = " << stage_time[r] << " s";
+      }
+    }
+  }
+  EXPECT_LT(fixed_stress, 0.0) << "the fixed box is not in lateral tension";
+  EXPECT_LT(std::abs(free_stress), 0.1 * std::abs(fixed_stress));  // measured 1/38
+  std::filesystem::remove_all(dir);
+}
+
 TEST(Bed, RestartedRunEqualsUninterruptedRun) {
   // A restart file holds the whole state (positions, velocities, forces, pair histories, the
   // run's progress); continuing it must reproduce the uninterrupted run exactly.
@@ -246,6 +308,7 @@ TEST(Bed, RestartedRunEqualsUninterruptedRun) {
   // Uninterrupted, with a short sinter stage.
   BedConfig short_sinter = config;
   short_sinter.sinter_time = 0.2;
+  short_sinter.lateral_relaxation = 1e-4;  // the box moves: its side must be in the file too
   BedRun uninterrupted(p, short_sinter, {Stage::deposit, Stage::sinter});
   ASSERT_EQ(run_bed(uninterrupted, options), BedRunStatus::finished);
 
@@ -284,7 +347,7 @@ TEST(Bed, RestartFileErrorsNameTheFileAndWhatWasFound) {
     FAIL() << "no error";
   } catch (const InputError& e) {
     EXPECT_NE(std::string(e.what()).find(bad.string()), std::string::npos) << e.what();
-    EXPECT_NE(std::string(e.what()).find("CCBEDRS1"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("CCBEDRS2"), std::string::npos) << e.what();
   }
   // A restart file cut short: the message says where and how many bytes were missing.
   BedRun run(bed_contact(), small_bed(20), {Stage::deposit});

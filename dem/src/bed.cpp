@@ -485,6 +485,47 @@ void Bed::step() {
   if (!finite)
     throw Error("bed became unstable at t = " + std::to_string(time_) +
                 " s: a particle has a non-finite velocity; raise steps_per_collision");
+  if (physics_.lateral_relaxation > 0.0) relax_lateral_stress();
+}
+
+// A laterally stress-free layer (Berendsen-like, on the box side only): the box and the x, y of
+// every particle are scaled by 1 + dt sigma d / (k tau_L), with d the mean diameter and k the pair
+// stiffness m_ij (pi / t_c)^2, so that a layer of stiffness ~k/d relaxes its lateral stress in
+// about tau_L. Images and the Verlet reference scale alike, so the pair list stays valid.
+void Bed::relax_lateral_stress() {
+  auto& P = particles_;
+  const std::size_t n = P.size();
+  if (n == 0 || pairs_.size() == 0) return;
+  double mean_radius = 0.0, mean_mass = 0.0;
+  for (std::size_t p = 0; p < n; ++p) {
+    mean_radius += P.radius[p] / static_cast<double>(n);
+    mean_mass += P.mass[p] / static_cast<double>(n);
+  }
+  const double stiffness = 0.5 * mean_mass * std::pow(std::numbers::pi / collision_time_, 2);
+  const double strain =
+      dt_ * lateral_stress() * 2.0 * mean_radius / (stiffness * physics_.lateral_relaxation);
+  const double scale = 1.0 + strain;
+  box_ *= scale;
+  auto stretch = [&](Vec3<double>& x) {
+    x.x() *= scale;
+    x.y() *= scale;
+  };
+  for (auto& x : P.position) stretch(x);
+  for (auto& x : built_at_) stretch(x);
+  for (auto& x : pairs_.offset) stretch(x);
+  indenter_centre_.x() *= scale;
+  indenter_centre_.y() *= scale;
+}
+
+double Bed::lateral_stress() const {
+  const auto& P = particles_;
+  double virial = 0.0;
+  for (std::size_t k = 0; k < pairs_.size(); ++k) {
+    const Vec3<double> branch = P.position[pairs_.i[k]] - (P.position[pairs_.j[k]] + pairs_.offset[k]);
+    virial += pairs_.force_on_i[k].x() * branch.x() + pairs_.force_on_i[k].y() * branch.y();
+  }
+  const double volume = box_ * box_ * layer_thickness();
+  return volume > 0.0 ? virial / (2.0 * volume) : 0.0;
 }
 
 double Bed::kinetic_energy() const {
@@ -532,13 +573,17 @@ double Bed::largest_overlap_ratio() const {
 Bed::NeckStatistics Bed::neck_statistics() const {
   const auto* plastic = std::get_if<LudingPlasticNormal<double>>(&pair_model_.normal);
   NeckStatistics out;
-  double sum = 0.0, sum_squares = 0.0, plastic_sum = 0.0;
-  std::size_t capped = 0;
+  double sum = 0.0, sum_squares = 0.0, plastic_sum = 0.0, reference_sum = 0.0;
+  std::size_t capped = 0, reference_count = 0;
   for (std::size_t k = 0; k < pairs_.size(); ++k) {
     // The contact's own geometry: x = sqrt(r_bar delta) as the sinter law sees it.
     const auto g = pair_geometry(k);
     if (!(g.overlap > 0.0)) continue;
     const double neck = g.neck_radius();
+    if (std::binary_search(neck_reference_.begin(), neck_reference_.end(), id_key(k))) {
+      reference_sum += neck;
+      ++reference_count;
+    }
     sum += neck;
     sum_squares += neck * neck;
     ++out.contacts;
@@ -547,6 +592,7 @@ Bed::NeckStatistics Bed::neck_statistics() const {
       if (pairs_.state[k].plastic_overlap >= plastic->delta_max * (1.0 - 1e-9)) ++capped;
     }
   }
+  if (reference_count > 0) out.mean_of_reference = reference_sum / static_cast<double>(reference_count);
   if (out.contacts == 0) return out;
   const double count = static_cast<double>(out.contacts);
   out.mean = sum / count;
@@ -554,6 +600,18 @@ Bed::NeckStatistics Bed::neck_statistics() const {
   out.plastic_fraction = plastic_sum / count;
   out.capped_fraction = static_cast<double>(capped) / count;
   return out;
+}
+
+std::uint64_t Bed::id_key(std::size_t k) const {
+  const std::uint32_t a = particles_.id[pairs_.i[k]], b = particles_.id[pairs_.j[k]];
+  return (std::uint64_t{std::min(a, b)} << 32) | std::max(a, b);
+}
+
+void Bed::mark_neck_reference() {
+  neck_reference_.clear();
+  for (std::size_t k = 0; k < pairs_.size(); ++k)
+    if (pair_geometry(k).overlap > 0.0) neck_reference_.push_back(id_key(k));
+  std::sort(neck_reference_.begin(), neck_reference_.end());
 }
 
 std::vector<int> Bed::contacts_per_particle() const {
@@ -600,6 +658,7 @@ using namespace binary_io;
 
 void Bed::save_state(std::vector<char>& out) const {
   put(out, time_);
+  put(out, box_);
   put(out, static_cast<std::uint64_t>(steps_));
   put(out, static_cast<std::uint64_t>(rebuilds_));
   put(out, physics_);
@@ -628,10 +687,13 @@ void Bed::save_state(std::vector<char>& out) const {
     put_vector(out, body->force);
     put_vector(out, body->torque);
   }
+  put_vector(out, neck_reference_);
 }
 
 void Bed::load_state(binary_io::Reader& in) {
   get(in, time_);
+  get(in, box_);
+  if (!(box_ > 0.0) || !std::isfinite(box_)) throw InputError("restart file is inconsistent (box side)");
   std::uint64_t count = 0;
   get(in, count);
   steps_ = count;
@@ -668,6 +730,7 @@ void Bed::load_state(binary_io::Reader& in) {
     get_vector(in, body->force);
     get_vector(in, body->torque);
   }
+  get_vector(in, neck_reference_);
   const std::size_t n = P.size();
   if (P.velocity.size() != n || wall_.state.size() != n || indenter_contacts_.state.size() != n ||
       pairs_.first_entry.size() != (pairs_.size() ? n + 1 : pairs_.first_entry.size()))

@@ -40,7 +40,8 @@ BedRun::BedRun(const ParameterSet& parameters, const BedConfig& config, std::vec
        std::initializer_list<std::pair<const char*, const char*>>{
            {"time", "s"}, {"stage", "1"}, {"stage_time", "s"}, {"temperature", "K"},
            {"neck_radius_mean", "m"}, {"neck_radius_spread", "m"}, {"plastic_fraction", "1"},
-           {"coordination_number", "1"}, {"layer_thickness", "m"}, {"kinetic_energy", "J"}})
+           {"coordination_number", "1"}, {"layer_thickness", "m"}, {"kinetic_energy", "J"},
+           {"lateral_stress", "Pa"}, {"box_side", "m"}, {"neck_radius_mean_since_sinter", "m"}})
     timeseries.add_column(name, unit);
   indentation.protocol = "bed_indent";
   for (const auto& [name, unit] : std::initializer_list<std::pair<const char*, const char*>>{
@@ -53,7 +54,9 @@ BedRun::BedRun(const ParameterSet& parameters, const BedConfig& config, std::vec
   notes.push_back(scaling.str());
   notes.push_back("stage: 0 deposit, 1 sinter, 2 cool, 3 indent; neck radius x = sqrt(r_bar "
                   "delta) over particle pairs in contact; plastic_fraction = mean delta_p / "
-                  "delta_*; layer_thickness = twice the mean centre height");
+                  "delta_*; layer_thickness = twice the mean centre height; lateral_stress = pair "
+                  "virial (xx + yy) / (2 V), > 0 compressive; neck_radius_mean_since_sinter: over "
+                  "the contacts that touched at the start of the sinter stage");
 }
 
 namespace {
@@ -88,7 +91,10 @@ void record_row(BedRun& run) {
                            neck.plastic_fraction,
                            bed.coordination_number(),
                            bed.layer_thickness(),
-                           bed.kinetic_energy()};
+                           bed.kinetic_energy(),
+                           bed.lateral_stress(),
+                           bed.box_side(),
+                           neck.mean_of_reference};
   for (std::size_t c = 0; c < run.timeseries.columns.size(); ++c)
     run.timeseries.columns[c].values.push_back(values[c]);
 }
@@ -125,9 +131,12 @@ void begin_stage(BedRun& run, Stage stage) {
     case Stage::sinter:
       physics.sinter = true;
       physics.temperature = c.sinter_temperature;
+      physics.lateral_relaxation = c.lateral_relaxation;
+      bed.mark_neck_reference();
       break;
     case Stage::cool:
       physics.temperature = c.sinter_temperature;
+      physics.lateral_relaxation = c.lateral_relaxation;
       break;
     case Stage::indent: {
       const double side = bed.box_side();
@@ -305,7 +314,7 @@ void write_pvd(const std::filesystem::path& path, const std::vector<double>& tim
 // ---- restart files ----------------------------------------------------------------------------
 
 namespace {
-constexpr char kMagic[8] = {'C', 'C', 'B', 'E', 'D', 'R', 'S', '1'};
+constexpr char kMagic[8] = {'C', 'C', 'B', 'E', 'D', 'R', 'S', '2'};  // 2: box side saved
 }
 
 void write_restart(const std::filesystem::path& path, const BedRun& run) {
@@ -337,7 +346,7 @@ BedRun read_restart(const std::filesystem::path& path) {
   Reader in{bytes.data(), bytes.data(), bytes.data() + bytes.size()};
   if (bytes.size() < 8 || std::memcmp(in.cursor, kMagic, 8) != 0)
     throw InputError(path.string() + ": not a contactcal bed restart file: expected the header "
-                     "CCBEDRS1, found \"" + bytes.substr(0, std::min<std::size_t>(8, bytes.size())) + "\"");
+                     "CCBEDRS2, found \"" + bytes.substr(0, std::min<std::size_t>(8, bytes.size())) + "\"");
   in.cursor += 8;
   try {
     std::string parameters_json;

@@ -16,6 +16,7 @@
 #include <array>
 #include <cstdint>
 #include <string_view>
+#include <limits>
 #include <vector>
 
 #include "contactcal/contact/contact_model.h"
@@ -46,6 +47,9 @@ struct BedConfig {
   // sinter
   double sinter_temperature = 383.15;  // [K]
   double sinter_time = 180;            // [s]
+  // [s] sinter and cool: relaxation time of the lateral stress, by letting the periodic box
+  // follow the layer; 0 keeps the box fixed (the chapter's setup: constrained sintering)
+  double lateral_relaxation = 0;
   // cool
   double end_temperature = 293.15;  // [K]
   double cool_time = 1;             // [s]
@@ -103,6 +107,11 @@ struct BedConfig {
             self.sinter_temperature);
     visitor(ParameterInfo{"sinter_time", "s", "duration of the sinter stage", 180, kNonNegative},
             self.sinter_time);
+    visitor(ParameterInfo{"lateral_relaxation", "s",
+                          "sinter and cool: relaxation time of the lateral stress (the periodic "
+                          "box follows the layer; 0: fixed box, constrained sintering)",
+                          0, kNonNegative},
+            self.lateral_relaxation);
     visitor(ParameterInfo{"end_temperature", "K", "temperature at the end of the cool stage",
                           293.15, kPositive},
             self.end_temperature);
@@ -147,6 +156,7 @@ struct StagePhysics {
   double gravity = 0.0;             // [m/s^2] acceleration along -z
   double background_damping = 0.0;  // [1/s]
   double temperature = 293.15;      // [K]
+  double lateral_relaxation = 0.0;  // [s] 0: fixed periodic box (BedConfig::lateral_relaxation)
 };
 
 // Particles as a struct of arrays (SI units; masses already scaled).
@@ -219,8 +229,13 @@ class Bed {
     double plastic_fraction = 0.0;     // mean delta_p / delta_* [1] (0 without a plastic law)
     double capped_fraction = 0.0;      // share of contacts with delta_p at delta_* [1]
     std::size_t contacts = 0;
+    // Mean neck radius over the contacts present at mark_neck_reference() that still touch [m]
+    // (NaN before a mark): contacts as old as the stage, like the single-contact protocol's.
+    double mean_of_reference = std::numeric_limits<double>::quiet_NaN();
   };
   NeckStatistics neck_statistics() const;
+  // Remembers the pair contacts in contact now (by insertion ids), for mean_of_reference.
+  void mark_neck_reference();
   double coordination_number() const;  // 2 * (pair contacts) / N [1]
   std::vector<int> contacts_per_particle() const;  // particle-particle contacts (overlap > 0)
   // Geometry of pair k and of particle p with the base wall, as the contact law sees them.
@@ -228,6 +243,9 @@ class Bed {
   ContactGeometry<double> wall_geometry(std::size_t p) const;
   // Twice the mean centre height [m]: the thickness of a uniform layer.
   double layer_thickness() const;
+  // Mean lateral stress of the pair contacts, (sigma_xx + sigma_yy) / 2 = sum f_i . l_ij (x and y
+  // parts) / (2 V), V = box^2 x layer thickness [Pa]; > 0 compressive, < 0 tensile.
+  double lateral_stress() const;
   // Highest point at which a sphere of `radius` centred above (x, y) first touches a particle.
   double first_touch_height(double x, double y, double radius) const;
   double box_side() const { return box_; }
@@ -248,6 +266,8 @@ class Bed {
  private:
   void rebuild_pairs();
   bool pairs_valid() const;
+  void relax_lateral_stress();
+  std::uint64_t id_key(std::size_t pair) const;  // (smaller id, larger id) of a pair
   void compute_forces(double history_dt);
   Vec3<double> periodic_offset(const Vec3<double>& from, const Vec3<double>& to) const;
 
@@ -275,6 +295,7 @@ class Bed {
   PairList pairs_;
   std::vector<Vec3<double>> built_at_;  // positions at the last rebuild
   BodyContacts wall_, indenter_contacts_;
+  std::vector<std::uint64_t> neck_reference_;  // sorted id keys (mark_neck_reference)
   bool indenter_ = false;
   double indenter_radius_ = 0.0;
   Vec3<double> indenter_centre_ = Vec3<double>::Zero();

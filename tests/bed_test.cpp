@@ -43,6 +43,16 @@ BedConfig small_bed(double particles) {
 
 double last(const Curve& c, const std::string& column) { return c.column(column).values.back(); }
 
+// The single-contact sinter protocol held at its hold temperature for `hold_time`, every 0.5 s.
+Curve isothermal_sinter(const ParameterSet& p, double hold_time) {
+  SinterConfig protocol = testing::with_defaults<SinterConfig>();
+  protocol.start_temperature = protocol.end_temperature = protocol.hold_temperature;
+  protocol.hold_time = hold_time;
+  protocol.time_step = 0.01;
+  protocol.output_interval = 0.5;
+  return simulate_sinter(p, protocol);
+}
+
 // Linear interpolation of y(x) at x0 (x increasing).
 double interpolate(const std::vector<double>& x, const std::vector<double>& y, double x0) {
   for (std::size_t k = 1; k < x.size(); ++k)
@@ -150,12 +160,7 @@ TEST(Bed, FreePairSintersAsTheSingleContactProtocol) {
   sinter.temperature = 383.15;
   bed.set_physics(sinter);
 
-  SinterConfig protocol = testing::with_defaults<SinterConfig>();
-  protocol.start_temperature = protocol.end_temperature = protocol.hold_temperature;
-  protocol.hold_time = 8.0;
-  protocol.time_step = 0.01;
-  protocol.output_interval = 0.5;
-  const Curve single = simulate_sinter(p, protocol);
+  const Curve single = isothermal_sinter(p, 8.0);
   const auto& t = single.column("time").values;
   const auto& neck = single.column("neck_radius").values;
   double plateau = std::nan("");
@@ -245,12 +250,7 @@ TEST(Bed, LaterallyFreeBedSintersAsTheSingleContactProtocol) {
   // touched when sintering began (as old as the protocol's contact); the mean over all contacts
   // also counts the young necks of contacts that close later (coordination 5.1 -> 6.2).
   const ParameterSet p = bed_contact({"sinter.tau=33.3"});
-  SinterConfig protocol = testing::with_defaults<SinterConfig>();
-  protocol.start_temperature = protocol.end_temperature = protocol.hold_temperature;
-  protocol.hold_time = 4.0;
-  protocol.time_step = 0.01;
-  protocol.output_interval = 0.5;
-  const Curve single = simulate_sinter(p, protocol);
+  const Curve single = isothermal_sinter(p, 4.0);
   const auto dir = scratch("lateral");
   BedRunOptions options;
   options.output = dir;

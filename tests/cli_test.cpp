@@ -31,6 +31,15 @@ CommandResult calibrate(const std::string& arguments) {
   return run_shell(std::string(CONTACTCAL_CALIBRATE) + " " + arguments + " 2>&1");
 }
 
+// The number a shell command prints last (scripts that end with `echo $?`).
+int printed_exit_code(const std::string& command) {
+  FILE* pipe = popen(command.c_str(), "r");
+  char code[16] = {0};
+  const bool read = fgets(code, sizeof code, pipe) != nullptr;
+  pclose(pipe);
+  return read ? std::atoi(code) : -1;
+}
+
 // `script` run by sh (for limits and signal dispositions set before exec), stderr included.
 CommandResult calibrate_in_shell(const std::string& script) {
   return run_shell("sh -c '" + script + "' 2>&1");
@@ -215,11 +224,7 @@ TEST(Cli, InterruptedOrFullDiskRunLeavesThePreviousResultsByteForByte) {
       "sh -c '" + std::string(CONTACTCAL_CALIBRATE) + " run " + campaign + " -o " + out +
       " >/dev/null 2>" + log + " & pid=$!; until grep -q \"\\[10/20\\]\" " + log +
       "; do sleep 0.01; done; kill -INT $pid; wait $pid; echo $?'";
-  FILE* pipe = popen(interrupted.c_str(), "r");
-  char code[16] = {0};
-  ASSERT_NE(fgets(code, sizeof code, pipe), nullptr);
-  pclose(pipe);
-  EXPECT_EQ(std::atoi(code), 130);
+  EXPECT_EQ(printed_exit_code(interrupted), 130);
   std::ifstream log_file(log);
   std::stringstream log_text;
   log_text << log_file.rdbuf();
@@ -253,11 +258,7 @@ TEST(Cli, BedStopsOnSigtermWithARestartFileAndContinuesFromIt) {
                               "--set bed.settle_speed=1e-15 --set bed.deposit_time_limit=4s -o " + out +
                               " >/dev/null 2>&1 & pid=$!; sleep 0.5; kill -TERM $pid; wait $pid; "
                               "echo $?'";
-  FILE* pipe = popen(command.c_str(), "r");
-  char code[16] = {0};
-  ASSERT_NE(fgets(code, sizeof code, pipe), nullptr);
-  pclose(pipe);
-  EXPECT_EQ(std::atoi(code), 143);
+  EXPECT_EQ(printed_exit_code(command), 143);
   ASSERT_TRUE(std::filesystem::exists(out + "/timeseries.csv"));
   std::string restart;
   for (const auto& entry : std::filesystem::directory_iterator(out))

@@ -309,10 +309,7 @@ ExportResult mercurydpm_fragment(const ParameterSet& parameters, bool strict) {
       << "    // particle-wall: R* = r = " << number(r) << " m\n";
   mercury_setters(out, "wallContact->", wall, r, c);
   out << "    return {particleSpecies, wallSpecies};\n}\n";
-  ExportResult result;
-  result.text = out.str();
-  result.warnings = c.warnings;
-  return result;
+  return {out.str(), c.warnings};
 }
 
 // The impact decks' start and time steps: the particle starts 0.1% of r above the wall, the time
@@ -450,10 +447,7 @@ ExportResult liggghts_impact_deck(const ParameterSet& parameters, double normal_
       << "fix track all print 1 \"${fz} ${vx} ${vz} ${wy} ${wz}\" file impact_history.txt "
       << "screen no title \"# fz[N] vx[m/s] vz[m/s] omega_y[rad/s] omega_z[rad/s]\"\n"
       << "run " << steps << "\n";
-  ExportResult r;
-  r.text = out.str();
-  r.warnings = c.warnings;
-  return r;
+  return {out.str(), c.warnings};
 }
 
 ExportTarget export_target(const std::string& name) {
@@ -539,10 +533,7 @@ ExportResult lammps_impact_deck(const ParameterSet& parameters, double normal_sp
       << "fix track all print 1 \"${fz} ${vx} ${vz} ${wy} ${wz}\" file impact_history.txt "
       << "screen no title \"# fz[N] vx[m/s] vz[m/s] omega_y[rad/s] omega_z[rad/s]\"\n"
       << "run " << steps << "\n";
-  ExportResult r;
-  r.text = out.str();
-  r.warnings = c.warnings;
-  return r;
+  return {out.str(), c.warnings};
 }
 
 namespace {
@@ -622,10 +613,7 @@ ExportResult lammps_rolling_deck(const ParameterSet& parameters, double normal_l
       << " \"${displacement} ${lateral} ${load} ${x} ${wy}\" file rolling_history.txt screen no "
       << "title \"# displacement[m] lateral_force[N] normal_load[N] particle_x[m] omega_y[rad/s]\"\n"
       << "run " << steps << "\n";
-  ExportResult r;
-  r.text = out.str();
-  r.warnings = c.warnings;
-  return r;
+  return {out.str(), c.warnings};
 }
 
 ExportResult lammps_bed_deck(const ParameterSet& parameters, const BedDeckSetup& bed, bool strict) {
@@ -686,10 +674,7 @@ ExportResult lammps_bed_deck(const ParameterSet& parameters, const BedDeckSetup&
       << "variable particles equal count(all)\nvariable thickness equal 2*c_mean_height\n"
       << "thermo_style custom step v_particles v_thickness\nrun 0\n"
       << "print \"${particles} ${thickness}\" file bed_result.txt screen no\n";
-  ExportResult r;
-  r.text = out.str();
-  r.warnings = c.warnings;
-  return r;
+  return {out.str(), c.warnings};
 }
 
 }  // namespace contactcal

@@ -4,6 +4,8 @@
 
 #include <filesystem>
 #include <fstream>
+#include <iterator>
+#include <typeinfo>
 #include <unistd.h>
 
 #include "contactcal/contact/error.h"
@@ -49,6 +51,29 @@ TEST(Campaign, MalformedCampaignsGetOneMessageEach) {
             ": comparisons[0].fits: expected fit names, found 1");
   EXPECT_EQ(error_of("{\"fits\": [], \"parameters\": {\"base\": \"b.json\", \"set\": {\"mu\": 1}}}"),
             ": parameters.set.mu: expected \"slot.name\": \"fit.parameter\" or a text value, found 1");
+}
+
+TEST(Campaign, FuzzFindingsStayInputErrors) {
+  // Every input in fuzz/corpus/campaign (crashes found by scripts/fuzz.sh, kept) must end in an
+  // InputError or a campaign, never another exception. The 2026-12-14 finding: a file name longer
+  // than the system allows made std::filesystem::exists throw.
+  const auto corpus = std::filesystem::path(CONTACTCAL_SOURCE_DIR) / "fuzz" / "corpus" / "campaign";
+  int inputs = 0;
+  for (const auto& entry : std::filesystem::directory_iterator(corpus)) {
+    std::ifstream in(entry.path(), std::ios::binary);
+    const std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+    try {
+      (void)parse_campaign(text, "fuzz/campaign.json");
+    } catch (const InputError&) {
+    } catch (const std::exception& e) {
+      ADD_FAILURE() << entry.path() << ": " << typeid(e).name() << ": " << e.what();
+    }
+    ++inputs;
+  }
+  EXPECT_GE(inputs, 2);
+  const std::string too_long(300, 'a');
+  EXPECT_EQ(error_of("{\"fits\": [{\"name\": \"a\", \"model\": \"coulomb\", \"files\": [\"" + too_long + "\"]}]}"),
+            ": fits[0] (a).files: " + too_long + " cannot be opened (File name too long)");
 }
 
 }  // namespace

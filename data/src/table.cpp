@@ -184,8 +184,9 @@ std::string Table::where(const TableColumn& column, std::size_t row) const {
 }
 
 Table read_table(const std::string& path) {
-  if (!std::filesystem::is_regular_file(path))
-    throw InputError(path + ": no such file");
+  std::error_code status;
+  if (!std::filesystem::is_regular_file(path, status))
+    throw InputError(path + ": " + (status ? "cannot be opened (" + status.message() + ")" : "no such file"));
   try {
     io::LineReader reader(path);
     return parse_lines(reader, path);

@@ -120,10 +120,14 @@ Campaign parse_campaign(const std::string& text, const std::filesystem::path& pa
     for (const auto& file : f["files"]) {
       if (!file.is_string()) throw InputError(at + ".files: expected strings");
       fit.files.push_back(dir / file.get<std::string>());
-      if (!std::filesystem::exists(fit.files.back()))
+      // The error_code form: a name the system refuses (too long, found by fuzzing) is a file
+      // that is not there, not an exception.
+      std::error_code status;
+      if (!std::filesystem::exists(fit.files.back(), status))
         throw InputError(at + " (" + fit.name + ").files: " + file.get<std::string>() +
-                         " not found (file names are relative to the campaign's folder " +
-                         (dir.empty() ? std::string(".") : dir.string()) + ")");
+                         (status ? " cannot be opened (" + status.message() + ")"
+                                 : " not found (file names are relative to the campaign's folder " +
+                                       (dir.empty() ? std::string(".") : dir.string()) + ")"));
     }
     if (f.contains("chapter") && !f["chapter"].is_object())
       throw InputError(at + ".chapter: expected {\"parameter\": \"printed value\"}");

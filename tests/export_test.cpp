@@ -192,6 +192,26 @@ TEST(LammpsImpact, RollingResistanceAndTwistingMatchSimulateWithinOnePercent) {
   EXPECT_LT(ours.result("rebound_spin_normal").value, 0.98 * config.spin_normal);
 }
 
+TEST(LammpsImpact, DmtAdhesionMatchesSimulateWithinOnePercent) {
+  // Hertz with DMT adhesion (w = 0.05 J/m^2: f_a = 2 pi w R* = 2.7 uN, a third of the peak force)
+  // exported as LAMMPS's dmt normal model (gamma = w / 2, E = 2 E* with nu = 0, docs/export.md):
+  // a normal impact at 0.1 m/s, t_c/200. Peak force and rebound velocity within 1% (measured
+  // 0.03% and 0.01%).
+  ParameterSet p = bundled("glass_sphere_on_si_hertz.json");
+  p.contact.sliding = NoSliding<double>{};
+  p.contact.adhesion = DmtAdhesion<double>{0.05};
+  ImpactConfig config = testing::with_defaults<ImpactConfig>();
+  config.steps_per_collision = 200;
+  config.normal_speed = 0.1;
+  Rebound lammps;
+  if (!run_lammps(p, config, lammps)) GTEST_SKIP() << "lmp (Debian package lammps) is not installed";
+  const Curve ours = simulate_impact(p, config);
+  EXPECT_NEAR(lammps.max_force / ours.result("max_normal_force").value, 1.0, 0.01);
+  EXPECT_NEAR(lammps.vz / (ours.result("normal_restitution").value * config.normal_speed), 1.0, 0.01);
+  // Adhesion did act: the restitution is below the adhesion-free 0.9 by more than 1%.
+  EXPECT_LT(ours.result("normal_restitution").value, 0.89);
+}
+
 TEST(LammpsRolling, ExportedRollingDeckMatchesSimulateRollingWithinOnePercent) {
   // Issue 6: the rolling protocol deck. Hertz-Mindlin with Table 2's rolling resistance (lambda =
   // r) and twisting, no adhesion (LAMMPS has no linear_reversible). LAMMPS integrates inertia:

@@ -49,10 +49,23 @@ std::string lammps_model(const ContactModel<double>& m, double reduced_radius, C
     out << "hooke " << number(linear->stiffness) << " " << number(linear->damping);
     normal_damping = linear->damping;
   } else if (const auto* hertz = std::get_if<HertzNormal<double>>(&m.normal)) {
-    // hertz: F = k_n R^(1/2) delta^(3/2) with k_n = (4/3) E*; Tsuji damping eta = alpha
-    // sqrt(m_eff k_n a) is ours exactly once LAMMPS's alpha polynomial is given the matching e.
-    out << "hertz " << number(4.0 / 3.0 * hertz->effective_modulus) << " "
-        << number(hertz->tsuji_alpha > 0.0 ? lammps_tsuji_restitution_for(hertz->tsuji_alpha) : 1.0);
+    const double restitution =
+        hertz->tsuji_alpha > 0.0 ? lammps_tsuji_restitution_for(hertz->tsuji_alpha) : 1.0;
+    if (const auto* dmt = std::get_if<DmtAdhesion<double>>(&m.adhesion)) {
+      // dmt E eta nu gamma: F = (4/3) E_eff R^(1/2) delta^(3/2) - 4 pi gamma R in contact, the
+      // same law as hertz + our DMT (2 pi w R*) with gamma = w / 2. LAMMPS forms E_eff from E and
+      // nu (E / (2 (1 - nu^2)) for a pair, E / (2 (1 - nu)) in this version's wall/gran): with
+      // nu = 0 both give E / 2, so E = 2 E*.
+      out << "dmt " << number(2.0 * hertz->effective_modulus) << " " << number(restitution)
+          << " 0 " << number(0.5 * dmt->work_of_adhesion);
+      if (m.sliding.index() != 0 || m.rolling.index() != 0 || m.torsion.index() != 0)
+        c.cannot("adhesion.dmt with friction: LAMMPS's Coulomb limits use F_ne + 2 F_pulloff = "
+                 "f_ep + f_a, ours f_ep (Eq. 11a); its limits are higher by mu f_a");
+    } else {
+      // hertz: F = k_n R^(1/2) delta^(3/2) with k_n = (4/3) E*; Tsuji damping eta = alpha
+      // sqrt(m_eff k_n a) is ours exactly once LAMMPS's alpha polynomial is given the matching e.
+      out << "hertz " << number(4.0 / 3.0 * hertz->effective_modulus) << " " << number(restitution);
+    }
     tsuji = true;
   } else {
     const auto& plastic = std::get<LudingPlasticNormal<double>>(m.normal);
@@ -62,10 +75,12 @@ std::string lammps_model(const ContactModel<double>& m, double reduced_radius, C
     out << "hooke " << number(plastic.k1) << " " << number(plastic.damping);
     normal_damping = plastic.damping;
   }
-  if (m.adhesion.index() != 0)
+  const bool dmt_exported = std::holds_alternative<HertzNormal<double>>(m.normal) &&
+                            std::holds_alternative<DmtAdhesion<double>>(m.adhesion);
+  if (m.adhesion.index() != 0 && !dmt_exported)
     c.cannot("adhesion." + std::string(model_name_of(m.adhesion)) +
-             ": not exported (LAMMPS's dmt and jkr are tied to hertz/material and differ from "
-             "Eq. 9); the exported contact is not adhesive");
+             ": not exported (LAMMPS's adhesive laws are dmt and jkr on Hertz; Eq. 9 and DMT on a "
+             "linear or plastic law have no counterpart); the exported contact is not adhesive");
   if (m.sinter.index() != 0)
     c.cannot("sinter." + std::string(model_name_of(m.sinter)) +
              ": LAMMPS has no sinter law; the exported contact does not sinter");

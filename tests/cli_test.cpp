@@ -246,6 +246,36 @@ TEST(Cli, InterruptedOrFullDiskRunLeavesThePreviousResultsByteForByte) {
   EXPECT_FALSE(std::filesystem::exists(out + ".partial"));
 }
 
+TEST(Cli, ReadOnlyOutputPlaceFailsBeforeAnythingIsWritten) {
+  // Issue 7: a results directory whose folder cannot be written. Root writes anywhere, so as root
+  // the run is made as user nobody (setpriv); otherwise the folder is made read-only.
+  const std::string parent = scratch_dir() + "/contactcal_readonly";
+  std::filesystem::remove_all(parent);
+  std::filesystem::create_directories(parent + "/results");
+  { std::ofstream(parent + "/results/old.txt") << "from an earlier run"; }
+  std::string prefix;
+  if (::geteuid() == 0) {
+    prefix = "setpriv --reuid=65534 --regid=65534 --clear-groups ";
+    if (run_shell(prefix + std::string(CONTACTCAL_CALIBRATE) + " --version >/dev/null 2>&1").code != 0)
+      GTEST_SKIP() << "cannot run calibrate as user nobody here (setpriv, or the build is not "
+                      "readable by others)";
+  } else {
+    std::filesystem::permissions(parent, std::filesystem::perms::owner_read |
+                                             std::filesystem::perms::owner_exec);
+  }
+  const CommandResult run = run_shell(prefix + std::string(CONTACTCAL_CALIBRATE) + " run " +
+                                      std::string(CONTACTCAL_SOURCE_DIR) +
+                                      "/data/sets/campaign.json -o " + parent + "/results 2>&1");
+  std::filesystem::permissions(parent, std::filesystem::perms::owner_all);
+  EXPECT_EQ(run.code, 1) << run.output;
+  EXPECT_EQ(run.output, "calibrate: failed: cannot write the results beside " + parent +
+                            "/results (in " + parent + "/results.partial: Permission denied); " +
+                            parent + "/results keeps the previous results unchanged\n");
+  EXPECT_TRUE(std::filesystem::exists(parent + "/results/old.txt"));
+  EXPECT_FALSE(std::filesystem::exists(parent + "/results.partial"));
+  std::filesystem::remove_all(parent);
+}
+
 TEST(Cli, BedStopsOnSigtermWithARestartFileAndContinuesFromIt) {
   const std::string out = scratch_dir() + "/bed";
   std::filesystem::remove_all(out);

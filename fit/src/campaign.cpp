@@ -204,12 +204,20 @@ CampaignSummary run_campaign(const Campaign& campaign, const std::filesystem::pa
   // Everything goes to a fresh directory beside the output, renamed into place at the end: an
   // interrupted or failed run leaves the previous results as they were.
   const auto parent = std::filesystem::absolute(output).parent_path();
-  std::filesystem::create_directories(parent);
   const auto staging = parent / (output.filename().string() + ".partial");
-  std::filesystem::remove_all(staging);
   StagingGuard guard{staging};
-  std::filesystem::create_directories(staging / "curves");
-  std::filesystem::create_directories(staging / "plots");
+  {
+    // A read-only or missing place for the results fails here, before anything is written.
+    std::error_code status;
+    std::filesystem::create_directories(parent, status);
+    if (!status) std::filesystem::remove_all(staging, status);
+    if (!status) std::filesystem::create_directories(staging / "curves", status);
+    if (!status) std::filesystem::create_directories(staging / "plots", status);
+    if (status)
+      throw Error("cannot write the results beside " + output.string() + " (in " +
+                  staging.string() + ": " + status.message() + "); " + output.string() +
+                  " keeps the previous results unchanged");
+  }
   auto record = [&](const std::string& relative, const std::string& content) {
     try {
       write_file_atomically(staging / relative, content);
@@ -409,11 +417,21 @@ CampaignSummary run_campaign(const Campaign& campaign, const std::filesystem::pa
   // Swap the staging directory into place (a signal from here on waits for the swap).
   check_stop();
   const auto previous = parent / (output.filename().string() + ".previous");
-  std::filesystem::remove_all(previous);
-  if (std::filesystem::exists(output)) std::filesystem::rename(output, previous);
-  std::filesystem::rename(staging, output);
+  std::error_code status;
+  std::filesystem::remove_all(previous, status);
+  const bool had_results = std::filesystem::exists(output, status);
+  if (had_results) std::filesystem::rename(output, previous, status);
+  if (!status) std::filesystem::rename(staging, output, status);
+  if (status) {
+    // Put the previous results back if they were moved aside.
+    std::error_code ignored;
+    if (had_results && !std::filesystem::exists(output, ignored))
+      std::filesystem::rename(previous, output, ignored);
+    throw Error("cannot move the new results into " + output.string() + " (" + status.message() +
+                "); " + output.string() + " keeps the previous results unchanged");
+  }
   guard.keep = true;
-  std::filesystem::remove_all(previous);
+  std::filesystem::remove_all(previous, status);
   return summary;
 }
 

@@ -97,7 +97,7 @@ FitResult FitProblem::solve(const FitOptions& options) {
     const double loss_scale = options.loss_scale * unit;
     if (options.loss == RobustLoss::huber) loss = new ceres::HuberLoss(loss_scale);
     if (options.loss == RobustLoss::cauchy) loss = new ceres::CauchyLoss(loss_scale);
-    problem.AddResidualBlock(cost, loss, scaled_.data());
+    problem.AddResidualBlock(cost.release(), loss, scaled_.data());
   }
   pending_.clear();
   for (int k = 0; k < n; ++k) {

@@ -98,7 +98,9 @@ class FitProblem {
   std::size_t n_points_;
   std::vector<double> sigma_;
   std::vector<double> scales_, scaled_;
-  std::vector<std::pair<ceres::CostFunction*, std::size_t>> pending_;  // cost, residuals
+  // Cost functions not yet handed to a ceres::Problem (which then owns them), and their residual
+  // counts; owned here so that a solve that throws early (bad bounds) leaks nothing.
+  std::vector<std::pair<std::unique_ptr<ceres::CostFunction>, std::size_t>> pending_;
   int kind_ = 0;  // 1 points, 2 replay
   std::vector<std::shared_ptr<void>> keep_alive_;  // residual functors the costs point to
   // Unweighted residuals are in SI units, and a neck radius misfit of 1e-12 m has gradients far
@@ -136,9 +138,10 @@ void FitProblem::add_points(const Residual& residual) {
   for (int k = 0; k < N; ++k) scale[k] = scales_[k];
   for (std::size_t i = 0; i < n_points_; ++i) {
     const double weight = sigma_.empty() ? 1.0 : 1.0 / sigma_[i];
-    pending_.push_back({new ceres::AutoDiffCostFunction<ScaledPointCost<N, Residual>, 1, N>(
-                            new ScaledPointCost<N, Residual>{shared.get(), i, weight, scale, unit_.get()}),
-                        1});
+    pending_.emplace_back(
+        std::make_unique<ceres::AutoDiffCostFunction<ScaledPointCost<N, Residual>, 1, N>>(
+            new ScaledPointCost<N, Residual>{shared.get(), i, weight, scale, unit_.get()}),
+        1);
   }
   kind_ = 1;
 }
@@ -162,11 +165,12 @@ void FitProblem::add_replay(const Residual& residual) {
   std::vector<double> weight(n_points_, 1.0);
   if (!sigma_.empty())
     for (std::size_t i = 0; i < n_points_; ++i) weight[i] = 1.0 / sigma_[i];
-  auto* cost = new ceres::DynamicNumericDiffCostFunction<ScaledReplayCost<Residual>, ceres::CENTRAL>(
+  auto cost = std::make_unique<
+      ceres::DynamicNumericDiffCostFunction<ScaledReplayCost<Residual>, ceres::CENTRAL>>(
       new ScaledReplayCost<Residual>{residual, scales_, weight, unit_.get()});
   cost->AddParameterBlock(static_cast<int>(parameters_.size()));
   cost->SetNumResiduals(static_cast<int>(n_points_));
-  pending_.push_back({cost, n_points_});
+  pending_.emplace_back(std::move(cost), n_points_);
   kind_ = 2;
 }
 

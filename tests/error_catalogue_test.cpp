@@ -33,6 +33,8 @@ std::vector<Case> read_catalogue() {
       block = none;
     } else if (cases.empty()) {
       continue;
+    } else if (line.rfind("#", 0) == 0) {
+      block = none;  // another heading: the messages tested elsewhere are not run here
     } else if (line.rfind("    $ calibrate ", 0) == 0) {
       cases.back().command = line.substr(16);
     } else if (line.rfind("FILE (", 0) == 0) {

@@ -97,6 +97,12 @@ bool run_lammps(const ParameterSet& p, const ImpactConfig& c, Rebound& out,
   return true;
 }
 
+// Peak normal force and normal rebound velocity of an engine's impact against simulate, 1%.
+void expect_normal_impact_agrees(const Rebound& engine, const Curve& ours, const ImpactConfig& config) {
+  EXPECT_NEAR(engine.max_force / ours.result("max_normal_force").value, 1.0, 0.01);
+  EXPECT_NEAR(engine.vz / (ours.result("normal_restitution").value * config.normal_speed), 1.0, 0.01);
+}
+
 class LammpsImpact : public ::testing::TestWithParam<bool> {};
 
 TEST_P(LammpsImpact, ExportedDeckMatchesSimulateWithinOnePercent) {
@@ -113,8 +119,7 @@ TEST_P(LammpsImpact, ExportedDeckMatchesSimulateWithinOnePercent) {
   Rebound lammps;
   if (!run_lammps(p, config, lammps)) GTEST_SKIP() << "lmp (Debian package lammps) is not installed";
   const Curve ours = simulate_impact(p, config);
-  EXPECT_NEAR(lammps.max_force / ours.result("max_normal_force").value, 1.0, 0.01);
-  EXPECT_NEAR(lammps.vz / (ours.result("normal_restitution").value * config.normal_speed), 1.0, 0.01);
+  expect_normal_impact_agrees(lammps, ours, config);
   if (GetParam()) {
     EXPECT_NEAR(lammps.vx / ours.result("rebound_tangential_velocity").value, 1.0, 0.01);
     EXPECT_NEAR(lammps.spin / ours.result("rebound_spin").value, 1.0, 0.01);
@@ -138,9 +143,7 @@ TEST_P(LiggghtsImpact, ExportedDeckMatchesSimulateWithinOnePercent) {
   if (!run_lammps(p, config, liggghts, "liggghts"))
     GTEST_SKIP() << "liggghts (Debian package liggghts) is not installed";
   const Curve ours = simulate_impact(p, config);
-  EXPECT_NEAR(liggghts.max_force / ours.result("max_normal_force").value, 1.0, 0.01);
-  EXPECT_NEAR(liggghts.vz / (ours.result("normal_restitution").value * config.normal_speed), 1.0,
-              0.01);
+  expect_normal_impact_agrees(liggghts, ours, config);
   if (GetParam()) {
     EXPECT_NEAR(liggghts.vx / ours.result("rebound_tangential_velocity").value, 1.0, 0.01);
     EXPECT_NEAR(liggghts.spin / ours.result("rebound_spin").value, 1.0, 0.01);
@@ -206,8 +209,7 @@ TEST(LammpsImpact, DmtAdhesionMatchesSimulateWithinOnePercent) {
   Rebound lammps;
   if (!run_lammps(p, config, lammps)) GTEST_SKIP() << "lmp (Debian package lammps) is not installed";
   const Curve ours = simulate_impact(p, config);
-  EXPECT_NEAR(lammps.max_force / ours.result("max_normal_force").value, 1.0, 0.01);
-  EXPECT_NEAR(lammps.vz / (ours.result("normal_restitution").value * config.normal_speed), 1.0, 0.01);
+  expect_normal_impact_agrees(lammps, ours, config);
   // Adhesion did act: the restitution is below the adhesion-free 0.9 by more than 1%.
   EXPECT_LT(ours.result("normal_restitution").value, 0.89);
 }

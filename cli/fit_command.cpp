@@ -104,7 +104,10 @@ void parse_start_and_bounds(const std::vector<std::string>& start,
   for (const auto& item : bounds) {
     const auto [name, range] = split(item, '=', "--bounds", "NAME=LOW:HIGH (SI)");
     const auto [low, high] = split(range, ':', "--bounds", "NAME=LOW:HIGH (SI)");
-    options.bounds[name] = {number(low, "--bounds", item), number(high, "--bounds", item)};
+    const double lo = number(low, "--bounds", item), hi = number(high, "--bounds", item);
+    if (!(lo < hi))
+      throw InputError("--bounds " + item + ": expected LOW < HIGH, found " + low + " and " + high);
+    options.bounds[name] = {lo, hi};
   }
 }
 

@@ -53,6 +53,15 @@ TEST(Campaign, MalformedCampaignsGetOneMessageEach) {
             ": parameters.set.mu: expected \"slot.name\": \"fit.parameter\" or a text value, found 1");
 }
 
+TEST(Campaign, StartAndBoundsAreCheckedWhenRead) {
+  EXPECT_EQ(error_of("{\"fits\": [{\"name\": \"a\", \"model\": \"frenkel\", \"files\": [\"x.csv\"], "
+                     "\"bounds\": {\"tau\": [5, 1]}}]}"),
+            ": fits[0].bounds.tau: expected [low, high] with low < high, found [5,1]");
+  EXPECT_EQ(error_of("{\"fits\": [{\"name\": \"a\", \"model\": \"frenkel\", \"files\": [\"x.csv\"], "
+                     "\"start\": {\"tau\": \"600 s\"}}]}"),
+            ": fits[0].start.tau: expected a number (SI), found \"600 s\"");
+}
+
 TEST(Campaign, FuzzFindingsStayInputErrors) {
   // Every input in fuzz/corpus/campaign (crashes found by scripts/fuzz.sh, kept) must end in an
   // InputError or a campaign, never another exception. The 2026-12-14 finding: a file name longer

@@ -103,6 +103,13 @@ void expect_normal_impact_agrees(const Rebound& engine, const Curve& ours, const
   EXPECT_NEAR(engine.vz / (ours.result("normal_restitution").value * config.normal_speed), 1.0, 0.01);
 }
 
+// The impact protocol's defaults at t_c/200, the resolution every engine comparison uses.
+ImpactConfig impact_at_200_steps() {
+  ImpactConfig config = testing::with_defaults<ImpactConfig>();
+  config.steps_per_collision = 200;
+  return config;
+}
+
 class LammpsImpact : public ::testing::TestWithParam<bool> {};
 
 TEST_P(LammpsImpact, ExportedDeckMatchesSimulateWithinOnePercent) {
@@ -110,8 +117,7 @@ TEST_P(LammpsImpact, ExportedDeckMatchesSimulateWithinOnePercent) {
   // simulate impact` on the same protocol. Hertz with Tsuji damping (e = 0.9) and Mindlin sliding
   // (mu = 0.23); both at t_c/200.
   const ParameterSet p = bundled("glass_sphere_on_si_hertz.json");
-  ImpactConfig config = testing::with_defaults<ImpactConfig>();
-  config.steps_per_collision = 200;
+  ImpactConfig config = impact_at_200_steps();
   if (GetParam()) {
     config.tangential_speed = 0.1;
     config.spin = 5000.0;
@@ -136,8 +142,7 @@ TEST_P(LiggghtsImpact, ExportedDeckMatchesSimulateWithinOnePercent) {
   // history, no tangential damping), at t_c/200. Oblique without initial spin: LIGGGHTS 3.8
   // cannot set one; friction spins the particle up.
   const ParameterSet p = bundled("glass_sphere_on_si_hertz.json");
-  ImpactConfig config = testing::with_defaults<ImpactConfig>();
-  config.steps_per_collision = 200;
+  ImpactConfig config = impact_at_200_steps();
   if (GetParam()) config.tangential_speed = 0.1;
   Rebound liggghts;
   if (!run_lammps(p, config, liggghts, "liggghts"))
@@ -179,8 +184,7 @@ TEST(LammpsImpact, RollingResistanceAndTwistingMatchSimulateWithinOnePercent) {
   ParameterSet p = bundled("glass_sphere_on_si_hertz.json");
   p.contact.rolling = LinearRolling<double>{5e4, 0.0, 7.9e-4, LengthScale::radius};
   p.contact.torsion = LinearTorsion<double>{5e4, 0.0, 5.6e-3, LengthScale::radius};
-  ImpactConfig config = testing::with_defaults<ImpactConfig>();
-  config.steps_per_collision = 200;
+  ImpactConfig config = impact_at_200_steps();
   config.tangential_speed = 0.05;
   config.spin = 2e4;
   config.spin_normal = 3e4;
@@ -203,8 +207,7 @@ TEST(LammpsImpact, DmtAdhesionMatchesSimulateWithinOnePercent) {
   ParameterSet p = bundled("glass_sphere_on_si_hertz.json");
   p.contact.sliding = NoSliding<double>{};
   p.contact.adhesion = DmtAdhesion<double>{0.05};
-  ImpactConfig config = testing::with_defaults<ImpactConfig>();
-  config.steps_per_collision = 200;
+  ImpactConfig config = impact_at_200_steps();
   config.normal_speed = 0.1;
   Rebound lammps;
   if (!run_lammps(p, config, lammps)) GTEST_SKIP() << "lmp (Debian package lammps) is not installed";

@@ -106,6 +106,9 @@ Campaign parse_campaign(const std::string& text, const std::filesystem::path& pa
       for (const auto& [name, range] : f["bounds"].items()) {
         if (!range.is_array() || range.size() != 2 || !range[0].is_number() || !range[1].is_number())
           throw InputError(at + ".bounds." + name + ": expected [low, high] (SI), found " + range.dump());
+        if (!(range[0].get<double>() < range[1].get<double>()))
+          throw InputError(at + ".bounds." + name + ": expected [low, high] with low < high, found " +
+                           range.dump());
         fit.settings.options.bounds[name] = {range[0].get<double>(), range[1].get<double>()};
       }
     }

@@ -364,62 +364,67 @@ void Bed::compute_forces(double history_dt) {
     for (std::size_t p = 0; p < n; ++p)
       hot_[p] = {P.position[p], P.predicted_velocity[p], P.predicted_spin[p], P.velocity[p],
                  P.spin[p],     P.radius[p],             P.mass[p]};
-#pragma omp for schedule(static)
-    for (std::size_t k = 0; k < pair_count; ++k) {
-      const HotBody& a = hot_[pairs_.i[k]];
-      const HotBody& b = hot_[pairs_.j[k]];
-      ContactState<double>& state = pairs_.state[k];
-      const Vec3<double> image = b.position + pairs_.offset[k];
-      const double reach = a.radius + b.radius + pair_range;
-      if (!state.in_contact && (a.position - image).squaredNorm() >= reach * reach) {
-        pairs_.force_on_i[k] = pairs_.torque_on_i[k] = pairs_.torque_on_j[k] = zero;
-        continue;
+    // The law with its `none` slots fixed at compile time (ContactModel::with_fixed_slots).
+    pair_law_.with_fixed_slots([&](const auto& pair_evaluate) {
+#pragma omp for schedule(dynamic, 256)
+      for (std::size_t k = 0; k < pair_count; ++k) {
+        const HotBody& a = hot_[pairs_.i[k]];
+        const HotBody& b = hot_[pairs_.j[k]];
+        ContactState<double>& state = pairs_.state[k];
+        const Vec3<double> image = b.position + pairs_.offset[k];
+        const double reach = a.radius + b.radius + pair_range;
+        if (!state.in_contact && (a.position - image).squaredNorm() >= reach * reach) {
+          pairs_.force_on_i[k] = pairs_.torque_on_i[k] = pairs_.torque_on_j[k] = zero;
+          continue;
+        }
+        const auto g = sphere_sphere_geometry(a.position, a.radius, a.mass, image, b.radius, b.mass);
+        // Dashpots see the predicted end-of-step velocities, springs the half-step ones (as the
+        // two-body integrator).
+        const auto kinematics = contact_kinematics(g, a.predicted_velocity, a.predicted_spin,
+                                                   b.predicted_velocity, b.predicted_spin);
+        const auto moved = contact_kinematics(g, a.velocity, a.spin, b.velocity, b.spin);
+        const auto f = pair_evaluate(g, kinematics, state, history_dt, temperature, &moved);
+        pairs_.force_on_i[k] = f.force_on_i;
+        pairs_.torque_on_i[k] = f.torque_on_i;
+        pairs_.torque_on_j[k] = f.torque_on_j;
       }
-      const auto g = sphere_sphere_geometry(a.position, a.radius, a.mass, image, b.radius, b.mass);
-      // Dashpots see the predicted end-of-step velocities, springs the half-step ones (as the
-      // two-body integrator).
-      const auto kinematics = contact_kinematics(g, a.predicted_velocity, a.predicted_spin,
-                                                 b.predicted_velocity, b.predicted_spin);
-      const auto moved = contact_kinematics(g, a.velocity, a.spin, b.velocity, b.spin);
-      const auto f = pair_law_.evaluate(g, kinematics, state, history_dt, temperature, &moved);
-      pairs_.force_on_i[k] = f.force_on_i;
-      pairs_.torque_on_i[k] = f.torque_on_i;
-      pairs_.torque_on_j[k] = f.torque_on_j;
-    }
+    });
 
     // Base wall z = 0 and the indenter: one history per particle.
+    wall_law_.with_fixed_slots([&](const auto& wall_evaluate) {
 #pragma omp for schedule(static)
-    for (std::size_t p = 0; p < n; ++p) {
-      auto& state = wall_.state[p];
-      if (base_wall_ && (state.in_contact || P.radius[p] - P.position[p].z() > -wall_range)) {
-        const auto g = wall_geometry(p);
-        const auto kinematics =
-            contact_kinematics(g, P.predicted_velocity[p], P.predicted_spin[p], zero, zero);
-        const auto moved = contact_kinematics(g, P.velocity[p], P.spin[p], zero, zero);
-        const auto f = wall_law_.evaluate(g, kinematics, state, history_dt, temperature, &moved);
-        wall_.force[p] = f.force_on_i;
-        wall_.torque[p] = f.torque_on_i;
-      } else {
-        wall_.force[p] = wall_.torque[p] = zero;
+      for (std::size_t p = 0; p < n; ++p) {
+        auto& state = wall_.state[p];
+        if (base_wall_ && (state.in_contact || P.radius[p] - P.position[p].z() > -wall_range)) {
+          const auto g = wall_geometry(p);
+          const auto kinematics =
+              contact_kinematics(g, P.predicted_velocity[p], P.predicted_spin[p], zero, zero);
+          const auto moved = contact_kinematics(g, P.velocity[p], P.spin[p], zero, zero);
+          const auto f = wall_evaluate(g, kinematics, state, history_dt, temperature, &moved);
+          wall_.force[p] = f.force_on_i;
+          wall_.torque[p] = f.torque_on_i;
+        } else {
+          wall_.force[p] = wall_.torque[p] = zero;
+        }
+        auto& touch = indenter_contacts_.state[p];
+        indenter_contacts_.force[p] = indenter_contacts_.torque[p] = zero;
+        if (!indenter_) continue;
+        const Vec3<double> image =
+            P.position[p] + periodic_offset(indenter_centre_, P.position[p]);
+        const double reach = P.radius[p] + indenter_radius_ + wall_range;
+        if (!touch.in_contact && (image - indenter_centre_).squaredNorm() >= reach * reach) continue;
+        // The indenter is the parameter file's counterpart surface: the particle-wall model.
+        auto g = sphere_sphere_geometry(image, P.radius[p], P.mass[p], indenter_centre_,
+                                        indenter_radius_, P.mass[p]);
+        g.effective_mass = P.mass[p];  // the indenter is rigid and of infinite mass
+        const auto kinematics = contact_kinematics(g, P.predicted_velocity[p], P.predicted_spin[p],
+                                                   indenter_velocity_, zero);
+        const auto moved = contact_kinematics(g, P.velocity[p], P.spin[p], indenter_velocity_, zero);
+        const auto f = wall_evaluate(g, kinematics, touch, history_dt, temperature, &moved);
+        indenter_contacts_.force[p] = f.force_on_i;
+        indenter_contacts_.torque[p] = f.torque_on_i;
       }
-      auto& touch = indenter_contacts_.state[p];
-      indenter_contacts_.force[p] = indenter_contacts_.torque[p] = zero;
-      if (!indenter_) continue;
-      const Vec3<double> image =
-          P.position[p] + periodic_offset(indenter_centre_, P.position[p]);
-      const double reach = P.radius[p] + indenter_radius_ + wall_range;
-      if (!touch.in_contact && (image - indenter_centre_).squaredNorm() >= reach * reach) continue;
-      // The indenter is the parameter file's counterpart surface: the particle-wall model.
-      auto g = sphere_sphere_geometry(image, P.radius[p], P.mass[p], indenter_centre_,
-                                      indenter_radius_, P.mass[p]);
-      g.effective_mass = P.mass[p];  // the indenter is rigid and of infinite mass
-      const auto kinematics = contact_kinematics(g, P.predicted_velocity[p], P.predicted_spin[p],
-                                                 indenter_velocity_, zero);
-      const auto moved = contact_kinematics(g, P.velocity[p], P.spin[p], indenter_velocity_, zero);
-      const auto f = wall_law_.evaluate(g, kinematics, touch, history_dt, temperature, &moved);
-      indenter_contacts_.force[p] = f.force_on_i;
-      indenter_contacts_.torque[p] = f.torque_on_i;
-    }
+    });
 
     // Gather in pair order: the sums do not depend on the thread count.
     const Vec3<double> gravity(0.0, 0.0, -physics_.gravity);

@@ -88,19 +88,73 @@ struct ContactModel {
                             ContactState<T>& s, double dt, double temperature = 293.15,
                             const ContactKinematics<T>* displacement = nullptr) const;
 
+  // Calls f(law) once, where law(g, k, s, dt, temperature, displacement) is evaluate() with the
+  // optional slots that are `none` fixed at compile time: a force loop written inside f then
+  // pays nothing for them (16 instantiations of f).
+  template <class F>
+  void with_fixed_slots(F&& f) const;
+
   template <class U>
   ContactModel<U> cast() const;
 };
 
-template <class T>
-ContactForces<T> ContactModel<T>::evaluate(const ContactGeometry<T>& g,
-                                           const ContactKinematics<T>& k, ContactState<T>& s,
-                                           double dt, double temperature,
-                                           const ContactKinematics<T>* displacement) const {
+namespace detail {
+
+template <class Slot>
+inline constexpr bool is_slot_variant = false;
+template <class... Models>
+inline constexpr bool is_slot_variant<std::variant<Models...>> = true;
+
+// Calls f with the sub-model of a slot: visited when the slot is a run-time choice (a variant),
+// directly when the caller fixed it at compile time.
+template <class Slot, class F>
+CONTACTCAL_INLINE decltype(auto) with_model(const Slot& slot, F&& f) {
+  if constexpr (is_slot_variant<Slot>)
+    return std::visit(std::forward<F>(f), slot);
+  else
+    return f(slot);
+}
+
+// Whether a slot is switched off: the first alternative of every optional slot is its `none`.
+template <class Slot>
+CONTACTCAL_INLINE bool slot_is_none(const Slot& slot) {
+  if constexpr (is_slot_variant<Slot>)
+    return slot.index() == 0;
+  else
+    return Slot::model_name == std::string_view("none");
+}
+
+// delta_* of the plastic normal law, the cap of Eq. 13 (resolve() refuses a sinter slot on any
+// other normal law).
+template <class T, class Normal>
+CONTACTCAL_INLINE T sinter_cap(const Normal& normal) {
+  if constexpr (is_slot_variant<Normal>)
+    return std::get<LudingPlasticNormal<T>>(normal).delta_max;
+  else if constexpr (std::is_same_v<Normal, LudingPlasticNormal<T>>)
+    return normal.delta_max;
+  else
+    return T(kInfinity);
+}
+
+}  // namespace detail
+
+// The evaluation of one contact, for any mix of run-time (variant) and compile-time slots:
+// ContactModel::evaluate passes its six variants; the bed's force loop fixes the slots that are
+// `none` (ContactModel::with_fixed_slots), so that they cost nothing. One body serves both.
+template <class T, class Normal, class Adhesion, class Sliding, class Rolling, class Torsion,
+          class Sinter>
+CONTACTCAL_INLINE ContactForces<T> evaluate_contact(
+    const Normal& normal, const Adhesion& adhesion, const Sliding& sliding, const Rolling& rolling,
+    const Torsion& torsion, const Sinter& sinter, const ContactGeometry<T>& g,
+    const ContactKinematics<T>& k, ContactState<T>& s, double dt, double temperature,
+    const ContactKinematics<T>* displacement) {
+  using detail::slot_is_none;
+  using detail::with_model;
   const ContactKinematics<T>& moved = displacement ? *displacement : k;
   ContactForces<T> out;
   // In contact, or within the adhesive range (only then is the range, a quotient, needed).
-  if (!(value_of(g.overlap) > 0.0) && !(value_of(g.overlap) > -interaction_range())) {
+  if (!(value_of(g.overlap) > 0.0) &&
+      !(value_of(g.overlap) > -with_model(adhesion, [](const auto& a) { return a.range(); }))) {
     // Out of range: the contact is gone. Eq. 8 lets delta_p follow delta below zero; the Luding
     // 2008 history ends with the contact, as in MercuryDPM.
     s.in_contact = false;
@@ -113,51 +167,93 @@ ContactForces<T> ContactModel<T>::evaluate(const ContactGeometry<T>& g,
   out.active = true;
 
   // Eq. 6: f^n = f_ep - gamma^n v^n - f_a
-  out.repulsion = std::visit([&](const auto& n) { return n.repulsion(g, s); }, normal);
-  const T damping = g.overlap > 0.0
-                        ? std::visit([&](const auto& n) { return n.damping_coefficient(g); }, normal)
-                        : T(0.0);
-  out.adhesion = std::visit([&](const auto& a) { return a.force(g); }, adhesion);
+  out.repulsion = with_model(normal, [&](const auto& n) { return n.repulsion(g, s); });
+  const T damping =
+      g.overlap > 0.0 ? with_model(normal, [&](const auto& n) { return n.damping_coefficient(g); })
+                      : T(0.0);
+  out.adhesion = with_model(adhesion, [&](const auto& a) { return a.force(g); });
   const T non_adhesive = out.repulsion - damping * k.normal_velocity;
   out.normal_force = non_adhesive - out.adhesion;
   // Eq. 11a-b act on f^n + f_a; a dashpot pulling the surfaces together does not load them.
   out.normal_load = max_of(non_adhesive, T(0.0));
 
-  if (sliding.index() != 0) s.sliding_spring = rotate_into_tangent_plane(s.sliding_spring, g.normal);
-  if (rolling.index() != 0) s.rolling_spring = rotate_into_tangent_plane(s.rolling_spring, g.normal);
-  if (torsion.index() != 0) s.torsion_spring = rotate_onto_normal(s.torsion_spring, g.normal);
-  out.sliding_force = std::visit(
-      [&](const auto& m) {
-        return m.force(g, k.sliding_velocity, Vec3<T>(moved.sliding_velocity * dt), out.normal_load, s);
-      },
-      sliding);
-  out.rolling_torque = std::visit(
-      [&](const auto& m) {
-        return m.torque(g, k.rolling_velocity, Vec3<T>(moved.rolling_velocity * dt), out.normal_load,
-                        s.rolling_spring);
-      },
-      rolling);
-  out.torsion_torque = std::visit(
-      [&](const auto& m) {
-        return m.torque(g, k.torsion_velocity, Vec3<T>(moved.torsion_velocity * dt), out.normal_load,
-                        s.torsion_spring);
-      },
-      torsion);
-
-  // Eq. 13, explicit in time, capped at delta_* (resolve() guarantees a chapter-form plastic law).
-  if (sinter.index() != 0) {
-    const T pull_off = std::visit([&](const auto& a) { return a.pull_off(g); }, adhesion);
-    out.sinter_rate = std::visit(
-        [&](const auto& m) { return m.rate(g, out.repulsion, pull_off, temperature); }, sinter);
-    const auto& plastic = std::get<LudingPlasticNormal<T>>(normal);
-    s.plastic_overlap = min_of(T(s.plastic_overlap + out.sinter_rate * dt), plastic.delta_max);
+  out.force_on_i = out.normal_force * g.normal;
+  out.torque_on_i.setZero();
+  out.torque_on_j.setZero();
+  if (!slot_is_none(sliding)) {
+    s.sliding_spring = rotate_into_tangent_plane(s.sliding_spring, g.normal);
+    out.sliding_force = with_model(sliding, [&](const auto& m) {
+      return m.force(g, k.sliding_velocity, Vec3<T>(moved.sliding_velocity * dt), out.normal_load,
+                     s);
+    });
+    out.force_on_i += out.sliding_force;
+    out.torque_on_i = g.to_contact_i.cross(out.sliding_force);
+    out.torque_on_j = -g.to_contact_j.cross(out.sliding_force);
+  }
+  if (!slot_is_none(rolling)) {
+    s.rolling_spring = rotate_into_tangent_plane(s.rolling_spring, g.normal);
+    out.rolling_torque = with_model(rolling, [&](const auto& m) {
+      return m.torque(g, k.rolling_velocity, Vec3<T>(moved.rolling_velocity * dt), out.normal_load,
+                      s.rolling_spring);
+    });
+    out.torque_on_i += out.rolling_torque;
+    out.torque_on_j -= out.rolling_torque;
+  }
+  if (!slot_is_none(torsion)) {
+    s.torsion_spring = rotate_onto_normal(s.torsion_spring, g.normal);
+    out.torsion_torque = with_model(torsion, [&](const auto& m) {
+      return m.torque(g, k.torsion_velocity, Vec3<T>(moved.torsion_velocity * dt), out.normal_load,
+                      s.torsion_spring);
+    });
+    out.torque_on_i += out.torsion_torque;
+    out.torque_on_j -= out.torsion_torque;
   }
 
-  out.force_on_i = out.normal_force * g.normal + out.sliding_force;
-  out.torque_on_i = g.to_contact_i.cross(out.sliding_force) + out.rolling_torque + out.torsion_torque;
-  out.torque_on_j =
-      g.to_contact_j.cross(Vec3<T>(-out.sliding_force)) - out.rolling_torque - out.torsion_torque;
+  // Eq. 13, explicit in time, capped at delta_* (resolve() guarantees a chapter-form plastic law).
+  if (!slot_is_none(sinter)) {
+    const T pull_off = with_model(adhesion, [&](const auto& a) { return a.pull_off(g); });
+    out.sinter_rate = with_model(
+        sinter, [&](const auto& m) { return m.rate(g, out.repulsion, pull_off, temperature); });
+    s.plastic_overlap = min_of(T(s.plastic_overlap + out.sinter_rate * dt),
+                               detail::sinter_cap<T>(normal));
+  }
   return out;
+}
+
+template <class T>
+ContactForces<T> ContactModel<T>::evaluate(const ContactGeometry<T>& g,
+                                           const ContactKinematics<T>& k, ContactState<T>& s,
+                                           double dt, double temperature,
+                                           const ContactKinematics<T>* displacement) const {
+  return evaluate_contact(normal, adhesion, sliding, rolling, torsion, sinter, g, k, s, dt,
+                          temperature, displacement);
+}
+
+template <class T>
+template <class F>
+void ContactModel<T>::with_fixed_slots(F&& f) const {
+  // An optional slot becomes its `none` type when switched off, else stays the run-time variant.
+  auto fix = [](const auto& slot, auto&& next) {
+    using None = std::variant_alternative_t<0, std::decay_t<decltype(slot)>>;
+    if (slot.index() == 0)
+      next(None{});
+    else
+      next(slot);
+  };
+  fix(adhesion, [&](const auto& a) {
+    fix(rolling, [&](const auto& r) {
+      fix(torsion, [&](const auto& t) {
+        fix(sinter, [&](const auto& si) {
+          f([&](const ContactGeometry<T>& g, const ContactKinematics<T>& k, ContactState<T>& s,
+                double dt, double temperature, const ContactKinematics<T>* displacement)
+                CONTACTCAL_LAMBDA_INLINE {
+                  return evaluate_contact(normal, a, sliding, r, t, si, g, k, s, dt, temperature,
+                                          displacement);
+                });
+        });
+      });
+    });
+  });
 }
 
 template <class T>

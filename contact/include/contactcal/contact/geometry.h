@@ -43,7 +43,7 @@ struct ContactGeometry {
 
 // Two spheres i and j (centres, radii, masses).
 template <class T>
-ContactGeometry<T> sphere_sphere_geometry(const Vec3<T>& centre_i, T radius_i, T mass_i,
+CONTACTCAL_INLINE ContactGeometry<T> sphere_sphere_geometry(const Vec3<T>& centre_i, T radius_i, T mass_i,
                                           const Vec3<T>& centre_j, T radius_j, T mass_j) {
   ContactGeometry<T> g;
   const Vec3<T> separation = centre_i - centre_j;
@@ -67,7 +67,7 @@ ContactGeometry<T> sphere_sphere_geometry(const Vec3<T>& centre_i, T radius_i, T
 // A sphere i and a plane through `wall_point` with outward unit normal `wall_normal`; the sphere is
 // on the outward side. The plane is rigid and of infinite mass; `to_contact_j` is left zero.
 template <class T>
-ContactGeometry<T> sphere_wall_geometry(const Vec3<T>& centre_i, T radius_i, T mass_i,
+CONTACTCAL_INLINE ContactGeometry<T> sphere_wall_geometry(const Vec3<T>& centre_i, T radius_i, T mass_i,
                                         const Vec3<T>& wall_point, const Vec3<T>& wall_normal) {
   ContactGeometry<T> g;
   // Reading notes (chapter's sign fixed): delta = r_i - (r_i - r_w) . n_w.

@@ -18,7 +18,7 @@ struct ContactKinematics {
 // Velocities and angular velocities of i and of the counterpart j (a wall: its translation velocity
 // and zero spin). The surface velocity at the contact is v_k + omega_k x (c - r_k).
 template <class T>
-ContactKinematics<T> contact_kinematics(const ContactGeometry<T>& g, const Vec3<T>& velocity_i,
+CONTACTCAL_INLINE ContactKinematics<T> contact_kinematics(const ContactGeometry<T>& g, const Vec3<T>& velocity_i,
                                         const Vec3<T>& spin_i, const Vec3<T>& velocity_j,
                                         const Vec3<T>& spin_j) {
   ContactKinematics<T> k;

@@ -4,7 +4,10 @@
 // and with the full chapter law. With --lammps DIR it also writes the 2178-particle bed as a
 // LAMMPS data file and an input deck of the same linear physics (bench/bed_vs_lammps.sh runs it).
 //
-//   bed_bench SETTLED_RESTART [--lammps DIR] [--quick] [--only LAW:COPIES:THREADS]
+//   bed_bench SETTLED_RESTART [--settled-8x RESTART] [--lammps DIR] [--quick]
+//             [--only LAW:COPIES:THREADS]
+// --settled-8x gives a bed of 8 x 2178 particles deposited as such (bed_vs_lammps.sh makes it);
+// without it the 8x case is 2 x 2 copies stacked twice, whose upper half starts loose.
 #include <chrono>
 #include <cmath>
 #include <filesystem>
@@ -132,12 +135,13 @@ int main(int argc, char** argv) {
     std::cerr << "usage: bed_bench SETTLED_RESTART [--lammps DIR] [--quick]\n";
     return 2;
   }
-  std::filesystem::path lammps;
+  std::filesystem::path lammps, settled_8x;
   bool quick = false;
   std::string only;  // e.g. linear:1:1 (law:copies:threads), for perf stat of one case
   for (int a = 2; a < argc; ++a) {
     const std::string arg = argv[a];
     if (arg == "--lammps" && a + 1 < argc) lammps = argv[++a];
+    else if (arg == "--settled-8x" && a + 1 < argc) settled_8x = argv[++a];
     else if (arg == "--quick") quick = true;
     else if (arg == "--only" && a + 1 < argc) only = argv[++a];
   }
@@ -161,7 +165,10 @@ int main(int argc, char** argv) {
                                           std::to_string(threads))
           continue;
         const ParameterSet law = std::string(k.law) == "linear" ? linear_law() : full_law();
-        Bed bed = tiled(settled.bed, law, k.nx, k.nz, threads);
+        // The deposited 8x bed when given: the same structure as the 1x one, unlike a stack.
+        const bool deposited_8x = copies == 8 && !settled_8x.empty();
+        Bed bed = deposited_8x ? tiled(read_restart(settled_8x).bed, law, 1, 1, threads)
+                               : tiled(settled.bed, law, k.nx, k.nz, threads);
         const int steps = std::max(20, base_steps / copies);
         const Rate rate = measure(bed, steps);
         if (std::string(k.law) == "linear" && copies == 1 && threads == 1)

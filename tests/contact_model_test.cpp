@@ -63,6 +63,51 @@ TEST(ContactModel, ObjectiveUnderAFiniteRotationAndTranslation) {
   EXPECT_NEAR(fb.sliding_force.norm(), fa.sliding_force.norm(), 1e-12 * scale);
 }
 
+// with_fixed_slots compiles the law for its sub-models; it must be the same law, to the bit:
+// the same expressions in the same order, only dispatched at compile time. Checked for a
+// compiled-in combination (the chapter's law, sintering on), one with slots off (linear) and the
+// run-time fallback (Hertz-Mindlin), over 40 steps that load, slide, roll and twist a contact.
+TEST(ContactModel, FixedSlotsGiveBitForBitTheForcesOfEvaluate) {
+  ContactModel<double> sintering = full_model();
+  sintering.sinter = PowerLawSinter<double>{20.0, 1.0};
+  sintering.resolve(Material{}, Material{});
+  ContactModel<double> linear;
+  linear.normal = LinearNormal<double>{1e3, 0.5};
+  linear.sliding = LinearSliding<double>{800.0, 0.1, 0.3};
+  linear.resolve(Material{}, Material{});
+  ContactModel<double> hertz_mindlin;
+  hertz_mindlin.normal =
+      HertzNormal<double>{1e5, 0.7, std::numeric_limits<double>::quiet_NaN()};
+  hertz_mindlin.sliding = MindlinSliding<double>{4e4, 0.0, 0.3};
+  hertz_mindlin.resolve(Material{}, Material{});
+  const PairState start{V(0.1, 0.2, 1.70), V(0, 0, 0), V(0.3, -0.1, -0.4), V(-0.2, 0.1, 0.3),
+                        V(2.0, -1.0, 3.0), V(-1.0, 0.5, 0.2)};
+  for (const ContactModel<double>* model : {&sintering, &linear, &hertz_mindlin}) {
+    model->with_fixed_slots([&](const auto& fixed_law) {
+      ContactState<double> dynamic_state, fixed_state;
+      PairState s = start;
+      for (int step = 0; step < 40; ++step) {
+        const auto g = sphere_sphere_geometry<double>(s.ri, 1.0, 1.0, s.rj, 0.8, 2.0);
+        const auto k = contact_kinematics<double>(g, s.vi, s.wi, s.vj, s.wj);
+        const auto a = model->evaluate(g, k, dynamic_state, 1e-4, 400.0);
+        const auto b = fixed_law(g, k, fixed_state, 1e-4, 400.0, nullptr);
+        ASSERT_TRUE(a.active);
+        for (int c = 0; c < 3; ++c) {
+          ASSERT_EQ(a.force_on_i[c], b.force_on_i[c]) << "step " << step;
+          ASSERT_EQ(a.torque_on_i[c], b.torque_on_i[c]) << "step " << step;
+          ASSERT_EQ(a.torque_on_j[c], b.torque_on_j[c]) << "step " << step;
+          ASSERT_EQ(dynamic_state.sliding_spring[c], fixed_state.sliding_spring[c]);
+        }
+        ASSERT_EQ(dynamic_state.plastic_overlap, fixed_state.plastic_overlap) << "step " << step;
+        s.ri += 1e-4 * s.vi;
+        s.rj += 1e-4 * s.vj;
+      }
+      // The run really loaded the contact sideways (so the comparison is not of zeros).
+      EXPECT_GT(fixed_state.sliding_spring.norm(), 0.0);
+    });
+  }
+}
+
 TEST(ContactModel, ForcesAndTorquesObeyNewtonsThirdLaw) {
   // Linear momentum: j receives -force_on_i by construction. Angular momentum about any origin:
   // r_i x F + r_j x (-F) + M_i + M_j = 0, since the force acts at one contact point and rolling and

@@ -89,8 +89,10 @@ struct ContactModel {
                             const ContactKinematics<T>* displacement = nullptr) const;
 
   // Calls f(law) once, where law(g, k, s, dt, temperature, displacement) is evaluate() with the
-  // optional slots that are `none` fixed at compile time: a force loop written inside f then
-  // pays nothing for them (16 instantiations of f).
+  // slots fixed at compile time when they are the linear or the chapter's law (with or without
+  // adhesion, rolling plus torsion, sintering): a force loop written inside f is then compiled
+  // for that law alone, with nothing for the slots that are off (17 instantiations of f, the
+  // last one for every other combination, with the run-time slots).
   template <class F>
   void with_fixed_slots(F&& f) const;
 
@@ -99,6 +101,26 @@ struct ContactModel {
 };
 
 namespace detail {
+
+template <class... Types>
+struct TypeList {};
+
+template <class Variant, class... Types>
+bool holds_one_of(const Variant& slot, TypeList<Types...>) {
+  return (std::holds_alternative<Types>(slot) || ...);
+}
+
+// Calls next with the sub-model of `slot` as its compile-time type, one of Types (which the
+// caller has checked with holds_one_of).
+template <class Variant, class Next, class First, class... Rest>
+void with_held(const Variant& slot, TypeList<First, Rest...>, Next&& next) {
+  if constexpr (sizeof...(Rest) == 0)
+    next(std::get<First>(slot));
+  else if (std::holds_alternative<First>(slot))
+    next(std::get<First>(slot));
+  else
+    with_held(slot, TypeList<Rest...>{}, std::forward<Next>(next));
+}
 
 template <class Slot>
 inline constexpr bool is_slot_variant = false;
@@ -232,24 +254,40 @@ ContactForces<T> ContactModel<T>::evaluate(const ContactGeometry<T>& g,
 template <class T>
 template <class F>
 void ContactModel<T>::with_fixed_slots(F&& f) const {
-  // An optional slot becomes its `none` type when switched off, else stays the run-time variant.
-  auto fix = [](const auto& slot, auto&& next) {
-    using None = std::variant_alternative_t<0, std::decay_t<decltype(slot)>>;
-    if (slot.index() == 0)
-      next(None{});
-    else
-      next(slot);
+  // The sub-models compiled in: the linear and the chapter's law, each with or without adhesion,
+  // rolling plus torsion, and sintering (the bed's stages switch adhesion and sintering).
+  using Normals = detail::TypeList<LinearNormal<T>, LudingPlasticNormal<T>>;
+  using Adhesions = detail::TypeList<NoAdhesion<T>, LinearReversibleAdhesion<T>>;
+  using Slidings = detail::TypeList<LinearSliding<T>>;
+  using Sinters = detail::TypeList<NoSinter<T>, PowerLawSinter<T>>;
+  auto law_of = [&](const auto& n, const auto& a, const auto& m, const auto& r, const auto& t,
+                    const auto& si) {
+    return [&](const ContactGeometry<T>& g, const ContactKinematics<T>& k, ContactState<T>& s,
+               double dt, double temperature, const ContactKinematics<T>* displacement)
+               CONTACTCAL_LAMBDA_INLINE {
+                 return evaluate_contact(n, a, m, r, t, si, g, k, s, dt, temperature, displacement);
+               };
   };
-  fix(adhesion, [&](const auto& a) {
-    fix(rolling, [&](const auto& r) {
-      fix(torsion, [&](const auto& t) {
-        fix(sinter, [&](const auto& si) {
-          f([&](const ContactGeometry<T>& g, const ContactKinematics<T>& k, ContactState<T>& s,
-                double dt, double temperature, const ContactKinematics<T>* displacement)
-                CONTACTCAL_LAMBDA_INLINE {
-                  return evaluate_contact(normal, a, sliding, r, t, si, g, k, s, dt, temperature,
-                                          displacement);
-                });
+  // Rolling and torsion together: both off, or both linear.
+  const bool torques_off = rolling.index() == 0 && torsion.index() == 0;
+  const bool torques_linear = std::holds_alternative<LinearRolling<T>>(rolling) &&
+                              std::holds_alternative<LinearTorsion<T>>(torsion);
+  if (!detail::holds_one_of(normal, Normals{}) || !detail::holds_one_of(adhesion, Adhesions{}) ||
+      !detail::holds_one_of(sliding, Slidings{}) || !detail::holds_one_of(sinter, Sinters{}) ||
+      !(torques_off || torques_linear)) {
+    // Any other combination: the run-time slots, as evaluate().
+    f(law_of(normal, adhesion, sliding, rolling, torsion, sinter));
+    return;
+  }
+  detail::with_held(normal, Normals{}, [&](const auto& n) {
+    detail::with_held(adhesion, Adhesions{}, [&](const auto& a) {
+      detail::with_held(sliding, Slidings{}, [&](const auto& m) {
+        detail::with_held(sinter, Sinters{}, [&](const auto& si) {
+          if (torques_off)
+            f(law_of(n, a, m, NoTorque<T>{}, NoTorque<T>{}, si));
+          else
+            f(law_of(n, a, m, std::get<LinearRolling<T>>(rolling),
+                     std::get<LinearTorsion<T>>(torsion), si));
         });
       });
     });

@@ -68,6 +68,35 @@ void BM_FullContactEvaluationThroughput(benchmark::State& state) {
 }
 BENCHMARK(BM_FullContactEvaluationThroughput);
 
+// The same 1024 contacts through ContactModel::with_fixed_slots, as the bed's force loop
+// evaluates them: the law compiled for its sub-models instead of dispatched slot by slot.
+void BM_FullContactEvaluationThroughputFixedSlots(benchmark::State& state) {
+  const auto model = full_model();
+  constexpr int kContacts = 1024;
+  std::vector<ContactState<double>> history(kContacts);
+  std::vector<V> centres(kContacts);
+  for (int c = 0; c < kContacts; ++c)
+    centres[c] = V(0.1e-6 + 1e-9 * (c % 17), 0.2e-6 - 1e-9 * (c % 13), 16.99e-6 + 1e-10 * (c % 7));
+  const V rj(0, 0, 0), vi(1e-3, -2e-3, -1e-3), wi(10, -20, 30), vj = V::Zero(), wj(-5, 2, 1);
+  double sink = 0;
+  model.with_fixed_slots([&](const auto& law) {
+    for (auto _ : state) {
+      for (int c = 0; c < kContacts; ++c) {
+        const auto g = sphere_sphere_geometry<double>(centres[c], 8.5e-6, 1e-11, rj, 8.5e-6, 1e-11);
+        const auto k = contact_kinematics<double>(g, vi, wi, vj, wj);
+        const auto f = law(g, k, history[c], 1e-9, 293.15, nullptr);
+        sink += f.force_on_i.x();
+      }
+      benchmark::DoNotOptimize(sink);
+    }
+  });
+  state.SetItemsProcessed(state.iterations() * kContacts);
+  state.counters["ns_per_contact"] = benchmark::Counter(
+      static_cast<double>(state.iterations()) * kContacts,
+      benchmark::Counter::kIsRate | benchmark::Counter::kInvert);
+}
+BENCHMARK(BM_FullContactEvaluationThroughputFixedSlots);
+
 // 10^5 velocity-Verlet steps of a sphere held on a wall by a load-controlled flat indenter and
 // sheared sideways: two contacts with the full model per step.
 void BM_Replay100kSteps(benchmark::State& state) {

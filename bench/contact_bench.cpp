@@ -40,60 +40,62 @@ void BM_FullContactEvaluation(benchmark::State& state) {
 }
 BENCHMARK(BM_FullContactEvaluation);
 
-// The same evaluation over 1024 independent contacts, each with its own history, as a DEM force
-// loop sees them: the time per contact when the evaluations can overlap (throughput), where the
-// single-contact case above measures the latency of one contact's history chain step to step.
-void BM_FullContactEvaluationThroughput(benchmark::State& state) {
-  const auto model = full_model();
-  constexpr int kContacts = 1024;
-  std::vector<ContactState<double>> history(kContacts);
-  std::vector<V> centres(kContacts);
-  for (int c = 0; c < kContacts; ++c)
-    centres[c] = V(0.1e-6 + 1e-9 * (c % 17), 0.2e-6 - 1e-9 * (c % 13), 16.99e-6 + 1e-10 * (c % 7));
-  const V rj(0, 0, 0), vi(1e-3, -2e-3, -1e-3), wi(10, -20, 30), vj = V::Zero(), wj(-5, 2, 1);
-  double sink = 0;
-  for (auto _ : state) {
+// 1024 independent contacts, each with its own history, as a DEM force loop sees them.
+struct ContactBatch {
+  static constexpr int kContacts = 1024;
+  std::vector<ContactState<double>> history = std::vector<ContactState<double>>(kContacts);
+  std::vector<V> centres = std::vector<V>(kContacts);
+  ContactBatch() {
+    for (int c = 0; c < kContacts; ++c)
+      centres[c] =
+          V(0.1e-6 + 1e-9 * (c % 17), 0.2e-6 - 1e-9 * (c % 13), 16.99e-6 + 1e-10 * (c % 7));
+  }
+  // One step of every contact through `law(g, k, state)`; returns a sum that keeps it alive.
+  template <class Law>
+  double step(const Law& law) {
+    const V rj(0, 0, 0), vi(1e-3, -2e-3, -1e-3), wi(10, -20, 30), vj = V::Zero(), wj(-5, 2, 1);
+    double sink = 0;
     for (int c = 0; c < kContacts; ++c) {
       const auto g = sphere_sphere_geometry<double>(centres[c], 8.5e-6, 1e-11, rj, 8.5e-6, 1e-11);
       const auto k = contact_kinematics<double>(g, vi, wi, vj, wj);
-      const auto f = model.evaluate(g, k, history[c], 1e-9);
-      sink += f.force_on_i.x();
+      sink += law(g, k, history[c]).force_on_i.x();
     }
-    benchmark::DoNotOptimize(sink);
+    return sink;
   }
-  state.SetItemsProcessed(state.iterations() * kContacts);
+};
+
+void report_per_contact(benchmark::State& state) {
+  state.SetItemsProcessed(state.iterations() * ContactBatch::kContacts);
   state.counters["ns_per_contact"] = benchmark::Counter(
-      static_cast<double>(state.iterations()) * kContacts,
+      static_cast<double>(state.iterations()) * ContactBatch::kContacts,
       benchmark::Counter::kIsRate | benchmark::Counter::kInvert);
+}
+
+// The time per contact when the evaluations can overlap (throughput), where the single-contact
+// case above measures the latency of one contact's history chain step to step.
+void BM_FullContactEvaluationThroughput(benchmark::State& state) {
+  const auto model = full_model();
+  ContactBatch batch;
+  for (auto _ : state)
+    benchmark::DoNotOptimize(batch.step([&](const auto& g, const auto& k, auto& history) {
+      return model.evaluate(g, k, history, 1e-9);
+    }));
+  report_per_contact(state);
 }
 BENCHMARK(BM_FullContactEvaluationThroughput);
 
-// The same 1024 contacts through ContactModel::with_fixed_slots, as the bed's force loop
-// evaluates them: the law compiled for its sub-models instead of dispatched slot by slot.
+// The same contacts through ContactModel::with_fixed_slots, as the bed's force loop evaluates
+// them: the law compiled for its sub-models instead of dispatched slot by slot.
 void BM_FullContactEvaluationThroughputFixedSlots(benchmark::State& state) {
   const auto model = full_model();
-  constexpr int kContacts = 1024;
-  std::vector<ContactState<double>> history(kContacts);
-  std::vector<V> centres(kContacts);
-  for (int c = 0; c < kContacts; ++c)
-    centres[c] = V(0.1e-6 + 1e-9 * (c % 17), 0.2e-6 - 1e-9 * (c % 13), 16.99e-6 + 1e-10 * (c % 7));
-  const V rj(0, 0, 0), vi(1e-3, -2e-3, -1e-3), wi(10, -20, 30), vj = V::Zero(), wj(-5, 2, 1);
-  double sink = 0;
+  ContactBatch batch;
   model.with_fixed_slots([&](const auto& law) {
-    for (auto _ : state) {
-      for (int c = 0; c < kContacts; ++c) {
-        const auto g = sphere_sphere_geometry<double>(centres[c], 8.5e-6, 1e-11, rj, 8.5e-6, 1e-11);
-        const auto k = contact_kinematics<double>(g, vi, wi, vj, wj);
-        const auto f = law(g, k, history[c], 1e-9, 293.15, nullptr);
-        sink += f.force_on_i.x();
-      }
-      benchmark::DoNotOptimize(sink);
-    }
+    for (auto _ : state)
+      benchmark::DoNotOptimize(batch.step([&](const auto& g, const auto& k, auto& history) {
+        return law(g, k, history, 1e-9, 293.15, nullptr);
+      }));
   });
-  state.SetItemsProcessed(state.iterations() * kContacts);
-  state.counters["ns_per_contact"] = benchmark::Counter(
-      static_cast<double>(state.iterations()) * kContacts,
-      benchmark::Counter::kIsRate | benchmark::Counter::kInvert);
+  report_per_contact(state);
 }
 BENCHMARK(BM_FullContactEvaluationThroughputFixedSlots);
 

@@ -74,19 +74,22 @@ Bed tiled(const Bed& source, const ParameterSet& law, int nx, int nz, int thread
 struct Rate {
   double particle_steps_per_second = 0.0;
   double contacts_per_particle = 0.0;
+  double steps_per_rebuild = 0.0;  // of the pair list, over the timed steps
 };
 
 // The best of three timed runs of `steps` steps (this machine's timings scatter by +-30%).
 Rate measure(Bed& bed, int steps) {
   for (int s = 0; s < 20; ++s) bed.step();  // pair list built, contacts settled in
   double best = kInfinity;
+  const std::size_t rebuilds_before = bed.rebuilds();
   for (int repeat = 0; repeat < 3; ++repeat) {
     const auto start = std::chrono::steady_clock::now();
     for (int s = 0; s < steps; ++s) bed.step();
     best = std::min(best, std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count());
   }
+  const double rebuilds = static_cast<double>(bed.rebuilds() - rebuilds_before);
   return {static_cast<double>(steps) * static_cast<double>(bed.particles().size()) / best,
-          bed.coordination_number()};
+          bed.coordination_number(), rebuilds > 0.0 ? 3.0 * steps / rebuilds : kInfinity};
 }
 
 void write_lammps(const Bed& bed, const ParameterSet& law, const std::filesystem::path& dir,
@@ -151,7 +154,7 @@ int main(int argc, char** argv) {
     if (!lammps.empty()) write_lammps(settled.bed, linear_law(), lammps, base_steps);
     std::cout << "bed benchmark: settled bed of " << settled.bed.particles().size()
               << " particles, time step " << settled.bed.time_step() << " s\n";
-    std::cout << "law     particles  threads  M particle-steps/s  ns/particle-step  contacts/particle\n";
+    std::cout << "law     particles  threads  M particle-steps/s  ns/particle-step  contacts/particle  steps/rebuild\n";
     struct Case {
       const char* law;
       int nx, nz;
@@ -177,7 +180,8 @@ int main(int argc, char** argv) {
                   << bed.particles().size() << std::setw(9) << threads << std::fixed
                   << std::setprecision(2) << std::setw(20) << rate.particle_steps_per_second / 1e6
                   << std::setprecision(1) << std::setw(18) << 1e9 / rate.particle_steps_per_second
-                  << std::setprecision(2) << std::setw(19) << rate.contacts_per_particle << "\n"
+                  << std::setprecision(2) << std::setw(19) << rate.contacts_per_particle
+                  << std::setprecision(0) << std::setw(18) << rate.steps_per_rebuild << "\n"
                   << std::defaultfloat;
       }
     }

@@ -36,6 +36,7 @@ struct BedOptions {
   std::string stages = "deposit,sinter,cool,indent";
   std::string output = "bed";
   std::string restart;
+  double checkpoint = 600.0;  // [s] wall clock
   std::vector<std::string> sets;
 };
 
@@ -133,6 +134,10 @@ void add_bed_command(CLI::App& app, Action& action) {
   sub->add_option("--restart", options->restart,
                   "continue from a restart file; --stage then appends stages to a finished run")
       ->check(CLI::ExistingFile);
+  sub->add_option("--checkpoint", options->checkpoint,
+                  "wall-clock seconds between checkpoint restart files (the latest is kept; "
+                  "0: none; default 600)")
+      ->check(CLI::NonNegativeNumber);
   sub->add_option("--set", options->sets,
                   "override: bed.NAME=VALUE (unit optional, e.g. 5um), SLOT.NAME=VALUE (SI), "
                   "SLOT.model=NAME");
@@ -141,7 +146,8 @@ void add_bed_command(CLI::App& app, Action& action) {
               "Time scaling: masses are multiplied by bed.mass_scale (inertia only: gravity is "
               "divided by it), which keeps the collision time long and the contacts stiff enough;\n"
               "the neck curve does not depend on it (see the tests). Outputs in DIR: "
-              "timeseries.csv, indentation.csv, vtk/bed.pvd, plots/, restart_STEP.bin.\n");
+              "timeseries.csv, indentation.csv, vtk/bed.pvd, plots/, restart_STEP.bin (also written\n"
+              "every --checkpoint seconds while the run goes, the latest kept).\n");
   sub->callback([options, sub, &action]() {
     const bool stages_given = sub->count("--stage") > 0;
     action = [options, stages_given]() {
@@ -184,6 +190,7 @@ void add_bed_command(CLI::App& app, Action& action) {
       dem::BedRunOptions run_options;
       run_options.output = output;
       run_options.stop = &stop_requested;
+      run_options.checkpoint_interval = options->checkpoint;
       const bool terminal = isatty(STDERR_FILENO) != 0;
       if (terminal)
         run_options.progress = [](const dem::BedProgress& p) {
@@ -205,7 +212,17 @@ void add_bed_command(CLI::App& app, Action& action) {
         };
       const auto start = std::chrono::steady_clock::now();
       const std::size_t steps_before = run->bed.steps();
-      const dem::BedRunStatus status = dem::run_bed(*run, run_options);
+      dem::BedRunStatus status = dem::BedRunStatus::finished;
+      try {
+        status = dem::run_bed(*run, run_options);
+      } catch (const InputError&) {
+        throw;
+      } catch (const Error& e) {
+        // An unstable run: say where the last checkpoint is (the run so far is in it).
+        if (run->last_restart.empty()) throw;
+        throw Error(std::string(e.what()) + "; the last checkpoint is " +
+                    run->last_restart.string());
+      }
       std::signal(SIGINT, SIG_DFL);
       std::signal(SIGTERM, SIG_DFL);
       if (terminal) std::cerr << "\n";

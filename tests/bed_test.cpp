@@ -337,6 +337,49 @@ TEST(Bed, RestartedRunEqualsUninterruptedRun) {
   std::filesystem::remove_all(dir);
 }
 
+TEST(Bed, CheckpointsKeepOnlyTheLatestRestartAndNeverTheInput) {
+  // With checkpoints due at every check (every 256 steps), a restart file exists while the run
+  // goes, never more than one of this run's, and the one a run continued from is left alone.
+  const ParameterSet p = bed_contact();
+  BedConfig config = small_bed(150);
+  config.deposit_time_limit = 3.0;  // runs to its limit: several progress reports long
+  config.settle_speed = 1e-15;
+  const auto dir = scratch("checkpoints");
+  auto restart_files = [&dir]() {
+    std::vector<std::filesystem::path> found;
+    for (const auto& entry : std::filesystem::directory_iterator(dir))
+      if (entry.path().filename().string().rfind("restart_", 0) == 0) found.push_back(entry.path());
+    return found;
+  };
+  BedRunOptions options;
+  options.output = dir;
+  options.write_vtk = false;
+  options.checkpoint_interval = 1e-9;
+  std::size_t most_seen = 0, reports_with_one = 0;
+  options.progress = [&](const BedProgress&) {
+    const std::size_t count = restart_files().size();
+    most_seen = std::max(most_seen, count);
+    if (count == 1) ++reports_with_one;
+  };
+  BedRun first(p, config, {Stage::deposit});
+  ASSERT_EQ(run_bed(first, options), BedRunStatus::finished);
+  EXPECT_GT(reports_with_one, 0u) << "no checkpoint seen while the run went";
+  EXPECT_EQ(most_seen, 1u);
+  ASSERT_EQ(restart_files().size(), 1u);
+  EXPECT_EQ(restart_files()[0], first.last_restart);
+
+  // Continued (one more stage) into the same folder: its input survives, its own checkpoints
+  // are pruned to the final file.
+  BedRun continued = read_restart(first.last_restart);
+  continued.stages.push_back(Stage::cool);
+  ASSERT_EQ(run_bed(continued, options), BedRunStatus::finished);
+  const auto files = restart_files();
+  ASSERT_EQ(files.size(), 2u);
+  EXPECT_TRUE(std::filesystem::exists(first.last_restart));
+  EXPECT_TRUE(std::filesystem::exists(continued.last_restart));
+  std::filesystem::remove_all(dir);
+}
+
 TEST(Bed, RestartFileErrorsNameTheFileAndWhatWasFound) {
   const auto dir = scratch("bad_restart");
   std::filesystem::create_directories(dir);

@@ -212,12 +212,26 @@ void save_restart(BedRun& run, const BedRunOptions& options) {
   write_restart(run.last_restart, run);
 }
 
+// Writes a restart file, then removes the previous checkpoint of this run (never a file the run
+// did not write itself, such as the restart it was continued from).
+void save_checkpoint(BedRun& run, const BedRunOptions& options,
+                     std::filesystem::path& previous_checkpoint) {
+  save_restart(run, options);
+  if (!previous_checkpoint.empty() && previous_checkpoint != run.last_restart) {
+    std::error_code ignored;
+    std::filesystem::remove(previous_checkpoint, ignored);
+  }
+  previous_checkpoint = run.last_restart;
+}
+
 }  // namespace
 
 BedRunStatus run_bed(BedRun& run, const BedRunOptions& options) {
   using Clock = std::chrono::steady_clock;
   std::filesystem::create_directories(options.output);
   auto last_report = Clock::now();
+  auto last_checkpoint = last_report;
+  std::filesystem::path previous_checkpoint;
   std::size_t steps_at_report = run.bed.steps();
   while (!run.finished()) {
     const Stage stage = run.stages[run.current];
@@ -226,8 +240,16 @@ BedRunStatus run_bed(BedRun& run, const BedRunOptions& options) {
     bool done = false;
     while (!done) {
       if (options.stop && *options.stop) {
-        save_restart(run, options);
+        save_checkpoint(run, options, previous_checkpoint);
         return BedRunStatus::interrupted;
+      }
+      if (options.checkpoint_interval > 0.0 && run.bed.steps() % 256 == 0) {
+        const auto now = Clock::now();
+        if (std::chrono::duration<double>(now - last_checkpoint).count() >=
+            options.checkpoint_interval) {
+          save_checkpoint(run, options, previous_checkpoint);
+          last_checkpoint = now;
+        }
       }
       if (run.bed.time() >= run.next_output_time) {
         record_row(run);
@@ -262,7 +284,7 @@ BedRunStatus run_bed(BedRun& run, const BedRunOptions& options) {
     ++run.current;
     run.stage_started = false;
   }
-  save_restart(run, options);
+  save_checkpoint(run, options, previous_checkpoint);
   return BedRunStatus::finished;
 }
 

@@ -66,6 +66,9 @@ struct BedRunOptions {
   const volatile std::sig_atomic_t* stop = nullptr;
   std::function<void(const BedProgress&)> progress;  // called about four times a second
   bool write_vtk = true;
+  // [s] of wall-clock time between checkpoints: a restart file written as the run goes (only
+  // the latest is kept), so that a run killed or crashed loses at most this much; <= 0: none.
+  double checkpoint_interval = 600.0;
 };
 
 enum class BedRunStatus { finished, interrupted };
@@ -73,7 +76,8 @@ enum class BedRunStatus { finished, interrupted };
 // Runs the stages from where `run` stands. On an interrupt writes a restart file
 // output/restart_STEP.bin (a new name each time: a restart file given as input is never
 // overwritten) and returns interrupted; at the end writes one too, so a finished run can be
-// continued with more stages.
+// continued with more stages. Checkpoints (BedRunOptions::checkpoint_interval) are restart files
+// of the same form; each replaces the previous checkpoint, and the final file replaces the last.
 BedRunStatus run_bed(BedRun& run, const BedRunOptions& options);
 
 // One VTK XML unstructured grid (.vtu) of the particles: radius, velocity, spin, coordination.

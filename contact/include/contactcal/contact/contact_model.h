@@ -242,8 +242,10 @@ CONTACTCAL_INLINE ContactForces<T> evaluate_contact(
   return out;
 }
 
+// Flattened: the slots' code inlined whole (left to its heuristics, GCC stops inlining Eigen's
+// small functions part-way through this large body, which costs about 20%).
 template <class T>
-ContactForces<T> ContactModel<T>::evaluate(const ContactGeometry<T>& g,
+CONTACTCAL_FLATTEN ContactForces<T> ContactModel<T>::evaluate(const ContactGeometry<T>& g,
                                            const ContactKinematics<T>& k, ContactState<T>& s,
                                            double dt, double temperature,
                                            const ContactKinematics<T>* displacement) const {

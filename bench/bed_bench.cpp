@@ -185,7 +185,8 @@ int main(int argc, char** argv) {
                   << std::defaultfloat;
       }
     }
-    std::cout << "contactcal_linear_1thread_particle_steps_per_second " << linear_one_thread << "\n";
+    std::cout << std::setprecision(6) << "contactcal_linear_1thread_particle_steps_per_second "
+              << linear_one_thread << "\n";
   } catch (const std::exception& e) {
     std::cerr << "bed_bench: " << e.what() << "\n";
     return 1;

@@ -66,17 +66,36 @@ void plot_neck(const dem::BedRun& run, const std::filesystem::path& dir,
   const auto& stage_time = series.column("stage_time").values;
   const auto& mean = series.column("neck_radius_mean").values;
   const auto& spread = series.column("neck_radius_spread").values;
-  PlotSeries bed_series{"bed: mean neck radius (spread as error bars)", {}, {}, {}, false};
-  for (std::size_t r = 0; r < series.rows(); ++r) {
-    if (stage[r] != static_cast<double>(dem::Stage::sinter)) continue;
-    bed_series.x.push_back(stage_time[r]);
-    bed_series.y.push_back(mean[r] * 1e6);
-    bed_series.sigma.push_back(spread[r] * 1e6);
+  const auto& since_sinter = series.column("neck_radius_mean_since_sinter").values;
+  std::vector<std::size_t> sinter_rows;
+  for (std::size_t r = 0; r < series.rows(); ++r)
+    if (stage[r] == static_cast<double>(dem::Stage::sinter)) sinter_rows.push_back(r);
+  if (sinter_rows.empty()) return;
+  // The mean as a line, the spread as error bars on about 30 of its points (on every row they
+  // would hide the line), and the contacts that touched when sintering began, which the single
+  // contact describes.
+  PlotSeries mean_line{"bed: mean neck radius, all contacts", {}, {}, {}, true};
+  PlotSeries spread_bars{"bed: spread over contacts", {}, {}, {}, false};
+  PlotSeries since_line{"bed: mean of the contacts present when sintering began", {}, {}, {}, true};
+  const std::size_t every = std::max<std::size_t>(1, sinter_rows.size() / 30);
+  for (std::size_t k = 0; k < sinter_rows.size(); ++k) {
+    const std::size_t r = sinter_rows[k];
+    mean_line.x.push_back(stage_time[r]);
+    mean_line.y.push_back(mean[r] * 1e6);
+    if (std::isfinite(since_sinter[r])) {
+      since_line.x.push_back(stage_time[r]);
+      since_line.y.push_back(since_sinter[r] * 1e6);
+    }
+    if (k % every != 0) continue;
+    spread_bars.x.push_back(stage_time[r]);
+    spread_bars.y.push_back(mean[r] * 1e6);
+    spread_bars.sigma.push_back(spread[r] * 1e6);
   }
-  if (bed_series.x.empty()) return;
   const auto& config = run.bed.config();
   PlotSpec spec{"Sintering bed vs single contact", "sintering time [s]", "neck radius [um]", {}};
-  spec.series.push_back(bed_series);
+  spec.series.push_back(mean_line);
+  spec.series.push_back(spread_bars);
+  if (!since_line.x.empty()) spec.series.push_back(since_line);
   try {
     SinterConfig single;
     single.start_temperature = single.hold_temperature = single.end_temperature =

@@ -364,7 +364,8 @@ void Bed::compute_forces(double history_dt) {
     for (std::size_t p = 0; p < n; ++p)
       hot_[p] = {P.position[p], P.predicted_velocity[p], P.predicted_spin[p], P.velocity[p],
                  P.spin[p],     P.radius[p],             P.mass[p]};
-    // The law with its `none` slots fixed at compile time (ContactModel::with_fixed_slots).
+    // The law compiled for its sub-models, nothing for the slots that are off
+    // (ContactModel::with_fixed_slots).
     pair_law_.with_fixed_slots([&](const auto& pair_evaluate) {
 #pragma omp for schedule(dynamic, 256)
       for (std::size_t k = 0; k < pair_count; ++k) {

@@ -243,7 +243,7 @@ CONTACTCAL_INLINE ContactForces<T> evaluate_contact(
 }
 
 // Flattened: the slots' code inlined whole (left to its heuristics, GCC stops inlining Eigen's
-// small functions part-way through this large body, which costs about 20%).
+// small functions part-way through this large body: 10-15% more instructions).
 template <class T>
 CONTACTCAL_FLATTEN ContactForces<T> ContactModel<T>::evaluate(const ContactGeometry<T>& g,
                                            const ContactKinematics<T>& k, ContactState<T>& s,

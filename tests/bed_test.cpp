@@ -368,6 +368,26 @@ TEST(Bed, CheckpointsKeepOnlyTheLatestRestartAndNeverTheInput) {
   ASSERT_EQ(restart_files().size(), 1u);
   EXPECT_EQ(restart_files()[0], first.last_restart);
 
+  // Continued and interrupted before its first step: the restart it would write is its input,
+  // which is left as it was (not rewritten) and named as the file to continue from.
+  auto bytes_of = [](const std::filesystem::path& file) {
+    std::ifstream in(file, std::ios::binary);
+    return std::string((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  };
+  const std::string input_bytes = bytes_of(first.last_restart);
+  const auto input_time = std::filesystem::last_write_time(first.last_restart);
+  {
+    BedRun untouched = read_restart(first.last_restart);
+    untouched.stages.push_back(Stage::cool);
+    volatile std::sig_atomic_t stop = 1;
+    BedRunOptions stopping = options;
+    stopping.stop = &stop;
+    ASSERT_EQ(run_bed(untouched, stopping), BedRunStatus::interrupted);
+    EXPECT_EQ(untouched.last_restart, first.last_restart);
+  }
+  EXPECT_EQ(bytes_of(first.last_restart), input_bytes);
+  EXPECT_EQ(std::filesystem::last_write_time(first.last_restart), input_time);
+
   // Continued (one more stage) into the same folder: its input survives, its own checkpoints
   // are pruned to the final file.
   BedRun continued = read_restart(first.last_restart);

@@ -205,22 +205,22 @@ bool advance(BedRun& run, Stage stage) {
   return true;
 }
 
-void save_restart(BedRun& run, const BedRunOptions& options) {
+// Writes the restart file output/restart_STEP.bin, then removes the previous checkpoint of this
+// run (only ever a file it wrote itself). A run continued from a restart that has not moved yet
+// (steps == start_steps) is the state of that file: it is not written again, so the input of the
+// run is never overwritten.
+void save_checkpoint(BedRun& run, const BedRunOptions& options, std::size_t start_steps,
+                     std::filesystem::path& previous_checkpoint) {
   std::ostringstream name;
   name << "restart_" << std::setw(9) << std::setfill('0') << run.bed.steps() << ".bin";
   run.last_restart = options.output / name.str();
+  std::error_code ignored;
+  if (start_steps > 0 && run.bed.steps() == start_steps &&
+      std::filesystem::exists(run.last_restart, ignored))
+    return;
   write_restart(run.last_restart, run);
-}
-
-// Writes a restart file, then removes the previous checkpoint of this run (never a file the run
-// did not write itself, such as the restart it was continued from).
-void save_checkpoint(BedRun& run, const BedRunOptions& options,
-                     std::filesystem::path& previous_checkpoint) {
-  save_restart(run, options);
-  if (!previous_checkpoint.empty() && previous_checkpoint != run.last_restart) {
-    std::error_code ignored;
+  if (!previous_checkpoint.empty() && previous_checkpoint != run.last_restart)
     std::filesystem::remove(previous_checkpoint, ignored);
-  }
   previous_checkpoint = run.last_restart;
 }
 
@@ -232,6 +232,7 @@ BedRunStatus run_bed(BedRun& run, const BedRunOptions& options) {
   auto last_report = Clock::now();
   auto last_checkpoint = last_report;
   std::filesystem::path previous_checkpoint;
+  const std::size_t start_steps = run.bed.steps();
   std::size_t steps_at_report = run.bed.steps();
   while (!run.finished()) {
     const Stage stage = run.stages[run.current];
@@ -240,14 +241,15 @@ BedRunStatus run_bed(BedRun& run, const BedRunOptions& options) {
     bool done = false;
     while (!done) {
       if (options.stop && *options.stop) {
-        save_checkpoint(run, options, previous_checkpoint);
+        save_checkpoint(run, options, start_steps, previous_checkpoint);
         return BedRunStatus::interrupted;
       }
-      if (options.checkpoint_interval > 0.0 && run.bed.steps() % 256 == 0) {
+      if (options.checkpoint_interval > 0.0 && run.bed.steps() % 256 == 0 &&
+          run.bed.steps() != start_steps) {
         const auto now = Clock::now();
         if (std::chrono::duration<double>(now - last_checkpoint).count() >=
             options.checkpoint_interval) {
-          save_checkpoint(run, options, previous_checkpoint);
+          save_checkpoint(run, options, start_steps, previous_checkpoint);
           last_checkpoint = now;
         }
       }
@@ -284,7 +286,7 @@ BedRunStatus run_bed(BedRun& run, const BedRunOptions& options) {
     ++run.current;
     run.stage_started = false;
   }
-  save_checkpoint(run, options, previous_checkpoint);
+  save_checkpoint(run, options, start_steps, previous_checkpoint);
   return BedRunStatus::finished;
 }
 

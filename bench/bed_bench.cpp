@@ -135,7 +135,8 @@ void write_lammps(const Bed& bed, const ParameterSet& law, const std::filesystem
 
 int main(int argc, char** argv) {
   if (argc < 2) {
-    std::cerr << "usage: bed_bench SETTLED_RESTART [--lammps DIR] [--quick]\n";
+    std::cerr << "usage: bed_bench SETTLED_RESTART [--settled-8x RESTART] [--lammps DIR] [--quick] "
+                 "[--only LAW:COPIES:THREADS]\n";
     return 2;
   }
   std::filesystem::path lammps, settled_8x;

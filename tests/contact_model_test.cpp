@@ -82,6 +82,10 @@ TEST(ContactModel, FixedSlotsGiveBitForBitTheForcesOfEvaluate) {
   hertz_mindlin.resolve(Material{}, Material{});
   const PairState start{V(0.1, 0.2, 1.70), V(0, 0, 0), V(0.3, -0.1, -0.4), V(-0.2, 0.1, 0.3),
                         V(2.0, -1.0, 3.0), V(-1.0, 0.5, 0.2)};
+  // The first two take the compiled form, the third the run-time fallback.
+  EXPECT_TRUE(sintering.has_compiled_form());
+  EXPECT_TRUE(linear.has_compiled_form());
+  EXPECT_FALSE(hertz_mindlin.has_compiled_form());
   for (const ContactModel<double>* model : {&sintering, &linear, &hertz_mindlin}) {
     model->with_fixed_slots([&](const auto& fixed_law) {
       ContactState<double> dynamic_state, fixed_state;
@@ -97,6 +101,8 @@ TEST(ContactModel, FixedSlotsGiveBitForBitTheForcesOfEvaluate) {
           ASSERT_EQ(a.torque_on_i[c], b.torque_on_i[c]) << "step " << step;
           ASSERT_EQ(a.torque_on_j[c], b.torque_on_j[c]) << "step " << step;
           ASSERT_EQ(dynamic_state.sliding_spring[c], fixed_state.sliding_spring[c]);
+          ASSERT_EQ(dynamic_state.rolling_spring[c], fixed_state.rolling_spring[c]);
+          ASSERT_EQ(dynamic_state.torsion_spring[c], fixed_state.torsion_spring[c]);
         }
         ASSERT_EQ(dynamic_state.plastic_overlap, fixed_state.plastic_overlap) << "step " << step;
         s.ri += 1e-4 * s.vi;

@@ -95,6 +95,8 @@ struct ContactModel {
   // last one for every other combination, with the run-time slots).
   template <class F>
   void with_fixed_slots(F&& f) const;
+  // Whether with_fixed_slots compiles this model's law (else it passes the run-time slots).
+  bool has_compiled_form() const;
 
   template <class U>
   ContactModel<U> cast() const;
@@ -253,15 +255,39 @@ CONTACTCAL_FLATTEN ContactForces<T> ContactModel<T>::evaluate(const ContactGeome
                           temperature, displacement);
 }
 
+namespace detail {
+// The sub-models with_fixed_slots compiles in: the linear and the chapter's law, each with or
+// without adhesion, rolling plus torsion (together: both off or both linear), and sintering (the
+// bed's stages switch adhesion and sintering).
+template <class T>
+using FixedNormals = TypeList<LinearNormal<T>, LudingPlasticNormal<T>>;
+template <class T>
+using FixedAdhesions = TypeList<NoAdhesion<T>, LinearReversibleAdhesion<T>>;
+template <class T>
+using FixedSlidings = TypeList<LinearSliding<T>>;
+template <class T>
+using FixedSinters = TypeList<NoSinter<T>, PowerLawSinter<T>>;
+}  // namespace detail
+
+template <class T>
+bool ContactModel<T>::has_compiled_form() const {
+  const bool torques_off = rolling.index() == 0 && torsion.index() == 0;
+  const bool torques_linear = std::holds_alternative<LinearRolling<T>>(rolling) &&
+                              std::holds_alternative<LinearTorsion<T>>(torsion);
+  return detail::holds_one_of(normal, detail::FixedNormals<T>{}) &&
+         detail::holds_one_of(adhesion, detail::FixedAdhesions<T>{}) &&
+         detail::holds_one_of(sliding, detail::FixedSlidings<T>{}) &&
+         detail::holds_one_of(sinter, detail::FixedSinters<T>{}) &&
+         (torques_off || torques_linear);
+}
+
 template <class T>
 template <class F>
 void ContactModel<T>::with_fixed_slots(F&& f) const {
-  // The sub-models compiled in: the linear and the chapter's law, each with or without adhesion,
-  // rolling plus torsion, and sintering (the bed's stages switch adhesion and sintering).
-  using Normals = detail::TypeList<LinearNormal<T>, LudingPlasticNormal<T>>;
-  using Adhesions = detail::TypeList<NoAdhesion<T>, LinearReversibleAdhesion<T>>;
-  using Slidings = detail::TypeList<LinearSliding<T>>;
-  using Sinters = detail::TypeList<NoSinter<T>, PowerLawSinter<T>>;
+  using Normals = detail::FixedNormals<T>;
+  using Adhesions = detail::FixedAdhesions<T>;
+  using Slidings = detail::FixedSlidings<T>;
+  using Sinters = detail::FixedSinters<T>;
   auto law_of = [&](const auto& n, const auto& a, const auto& m, const auto& r, const auto& t,
                     const auto& si) {
     return [&](const ContactGeometry<T>& g, const ContactKinematics<T>& k, ContactState<T>& s,
@@ -270,17 +296,12 @@ void ContactModel<T>::with_fixed_slots(F&& f) const {
                  return evaluate_contact(n, a, m, r, t, si, g, k, s, dt, temperature, displacement);
                };
   };
-  // Rolling and torsion together: both off, or both linear.
-  const bool torques_off = rolling.index() == 0 && torsion.index() == 0;
-  const bool torques_linear = std::holds_alternative<LinearRolling<T>>(rolling) &&
-                              std::holds_alternative<LinearTorsion<T>>(torsion);
-  if (!detail::holds_one_of(normal, Normals{}) || !detail::holds_one_of(adhesion, Adhesions{}) ||
-      !detail::holds_one_of(sliding, Slidings{}) || !detail::holds_one_of(sinter, Sinters{}) ||
-      !(torques_off || torques_linear)) {
+  if (!has_compiled_form()) {
     // Any other combination: the run-time slots, as evaluate().
     f(law_of(normal, adhesion, sliding, rolling, torsion, sinter));
     return;
   }
+  const bool torques_off = rolling.index() == 0 && torsion.index() == 0;
   detail::with_held(normal, Normals{}, [&](const auto& n) {
     detail::with_held(adhesion, Adhesions{}, [&](const auto& a) {
       detail::with_held(sliding, Slidings{}, [&](const auto& m) {

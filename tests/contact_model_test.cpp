@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <Eigen/Geometry>
+#include <vector>
 
 #include "contactcal/fit/jet.h"
 #include "test_helpers.h"
@@ -67,6 +68,8 @@ TEST(ContactModel, ObjectiveUnderAFiniteRotationAndTranslation) {
 // the same expressions in the same order, only dispatched at compile time. Checked for a
 // compiled-in combination (the chapter's law, sintering on), one with slots off (linear) and the
 // run-time fallback (Hertz-Mindlin), over 40 steps that load, slide, roll and twist a contact.
+// The compiled law is fed its own kinematics, as in the bed: for the linear law (rolling and
+// torsion off) they leave out the rolling and torsion velocities, which must change nothing.
 TEST(ContactModel, FixedSlotsGiveBitForBitTheForcesOfEvaluate) {
   ContactModel<double> sintering = full_model();
   sintering.sinter = PowerLawSinter<double>{20.0, 1.0};
@@ -86,15 +89,18 @@ TEST(ContactModel, FixedSlotsGiveBitForBitTheForcesOfEvaluate) {
   EXPECT_TRUE(sintering.has_compiled_form());
   EXPECT_TRUE(linear.has_compiled_form());
   EXPECT_FALSE(hertz_mindlin.has_compiled_form());
+  std::vector<bool> reads_rolling_and_torsion;
   for (const ContactModel<double>* model : {&sintering, &linear, &hertz_mindlin}) {
     model->with_fixed_slots([&](const auto& fixed_law) {
+      reads_rolling_and_torsion.push_back(fixed_law.uses_rolling_or_torsion);
       ContactState<double> dynamic_state, fixed_state;
       PairState s = start;
       for (int step = 0; step < 40; ++step) {
         const auto g = sphere_sphere_geometry<double>(s.ri, 1.0, 1.0, s.rj, 0.8, 2.0);
         const auto k = contact_kinematics<double>(g, s.vi, s.wi, s.vj, s.wj);
         const auto a = model->evaluate(g, k, dynamic_state, 1e-4, 400.0);
-        const auto b = fixed_law(g, k, fixed_state, 1e-4, 400.0, nullptr);
+        const auto b = fixed_law(g, fixed_law.kinematics(g, s.vi, s.wi, s.vj, s.wj), fixed_state,
+                                 1e-4, 400.0, nullptr);
         ASSERT_TRUE(a.active);
         for (int c = 0; c < 3; ++c) {
           ASSERT_EQ(a.force_on_i[c], b.force_on_i[c]) << "step " << step;
@@ -112,6 +118,7 @@ TEST(ContactModel, FixedSlotsGiveBitForBitTheForcesOfEvaluate) {
       EXPECT_GT(fixed_state.sliding_spring.norm(), 0.0);
     });
   }
+  EXPECT_EQ(reads_rolling_and_torsion, (std::vector<bool>{true, false, true}));
 }
 
 TEST(ContactModel, ForcesAndTorquesObeyNewtonsThirdLaw) {

@@ -187,6 +187,14 @@ Vec3<double> Bed::periodic_offset(const Vec3<double>& from, const Vec3<double>& 
                       box_ * std::round((from.y() - to.y()) / box_), 0.0);
 }
 
+// What the pair loop reads of a particle, packed in one record: a neighbour then costs two or
+// three cache lines instead of one per array.
+void Bed::pack_hot(std::size_t p) {
+  const auto& P = particles_;
+  hot_[p] = {P.position[p], P.predicted_velocity[p], P.predicted_spin[p], P.velocity[p],
+             P.spin[p],     P.radius[p],             P.mass[p]};
+}
+
 bool Bed::pairs_valid() const {
   const std::size_t n = particles_.size();
   if (built_at_.size() != n) return false;
@@ -322,6 +330,8 @@ void Bed::rebuild_pairs() {
   next.offset.resize(count);
   for (std::size_t k = 0; k < count; ++k)
     next.offset[k] = periodic_offset(P.position[next.i[k]], P.position[next.j[k]]);
+  next.engaged.resize(count);
+  for (std::size_t k = 0; k < count; ++k) next.engaged[k] = next.state[k].in_contact;
   next.force_on_i.assign(count, Vec3<double>::Zero());
   next.torque_on_i.assign(count, Vec3<double>::Zero());
   next.torque_on_j.assign(count, Vec3<double>::Zero());
@@ -345,8 +355,11 @@ void Bed::rebuild_pairs() {
   ++rebuilds_;
 }
 
-void Bed::compute_forces(double history_dt) {
-  if (!pairs_valid()) rebuild_pairs();
+void Bed::compute_forces(double history_dt, bool pairs_up_to_date, bool hot_packed) {
+  if (!pairs_up_to_date) {
+    rebuild_pairs();
+    hot_packed = false;  // the particles were renumbered
+  }
   auto& P = particles_;
   const std::size_t n = P.size();
   const double temperature = physics_.temperature;
@@ -358,36 +371,35 @@ void Bed::compute_forces(double history_dt) {
   hot_.resize(n);
 #pragma omp parallel num_threads(threads_)
   {
-    // What the pair loop reads of a particle, packed in one record: a neighbour then costs two or
-    // three cache lines instead of one per array.
+    if (!hot_packed) {
 #pragma omp for schedule(static)
-    for (std::size_t p = 0; p < n; ++p)
-      hot_[p] = {P.position[p], P.predicted_velocity[p], P.predicted_spin[p], P.velocity[p],
-                 P.spin[p],     P.radius[p],             P.mass[p]};
+      for (std::size_t p = 0; p < n; ++p) pack_hot(p);
+    }
     // The law compiled for its sub-models, nothing for the slots that are off
     // (ContactModel::with_fixed_slots).
+    // No barrier after it: the wall loop touches none of its data, and a thread done with its
+    // pairs starts on its particles' walls (the gather's barrier waits for both).
     pair_law_.with_fixed_slots([&](const auto& pair_evaluate) {
-#pragma omp for schedule(dynamic, 256)
+#pragma omp for schedule(dynamic, 256) nowait
       for (std::size_t k = 0; k < pair_count; ++k) {
         const HotBody& a = hot_[pairs_.i[k]];
         const HotBody& b = hot_[pairs_.j[k]];
-        ContactState<double>& state = pairs_.state[k];
         const Vec3<double> image = b.position + pairs_.offset[k];
         const double reach = a.radius + b.radius + pair_range;
-        if (!state.in_contact && (a.position - image).squaredNorm() >= reach * reach) {
-          pairs_.force_on_i[k] = pairs_.torque_on_i[k] = pairs_.torque_on_j[k] = zero;
-          continue;
-        }
+        // A pair that is not engaged keeps the zero forces of its last evaluation (or rebuild).
+        if (!pairs_.engaged[k] && (a.position - image).squaredNorm() >= reach * reach) continue;
+        ContactState<double>& state = pairs_.state[k];
         const auto g = sphere_sphere_geometry(a.position, a.radius, a.mass, image, b.radius, b.mass);
         // Dashpots see the predicted end-of-step velocities, springs the half-step ones (as the
         // two-body integrator).
-        const auto kinematics = contact_kinematics(g, a.predicted_velocity, a.predicted_spin,
-                                                   b.predicted_velocity, b.predicted_spin);
-        const auto moved = contact_kinematics(g, a.velocity, a.spin, b.velocity, b.spin);
+        const auto kinematics = pair_evaluate.kinematics(g, a.predicted_velocity, a.predicted_spin,
+                                                         b.predicted_velocity, b.predicted_spin);
+        const auto moved = pair_evaluate.kinematics(g, a.velocity, a.spin, b.velocity, b.spin);
         const auto f = pair_evaluate(g, kinematics, state, history_dt, temperature, &moved);
         pairs_.force_on_i[k] = f.force_on_i;
         pairs_.torque_on_i[k] = f.torque_on_i;
         pairs_.torque_on_j[k] = f.torque_on_j;
+        pairs_.engaged[k] = state.in_contact;
       }
     });
 
@@ -399,8 +411,8 @@ void Bed::compute_forces(double history_dt) {
         if (base_wall_ && (state.in_contact || P.radius[p] - P.position[p].z() > -wall_range)) {
           const auto g = wall_geometry(p);
           const auto kinematics =
-              contact_kinematics(g, P.predicted_velocity[p], P.predicted_spin[p], zero, zero);
-          const auto moved = contact_kinematics(g, P.velocity[p], P.spin[p], zero, zero);
+              wall_evaluate.kinematics(g, P.predicted_velocity[p], P.predicted_spin[p], zero, zero);
+          const auto moved = wall_evaluate.kinematics(g, P.velocity[p], P.spin[p], zero, zero);
           const auto f = wall_evaluate(g, kinematics, state, history_dt, temperature, &moved);
           wall_.force[p] = f.force_on_i;
           wall_.torque[p] = f.torque_on_i;
@@ -418,9 +430,10 @@ void Bed::compute_forces(double history_dt) {
         auto g = sphere_sphere_geometry(image, P.radius[p], P.mass[p], indenter_centre_,
                                         indenter_radius_, P.mass[p]);
         g.effective_mass = P.mass[p];  // the indenter is rigid and of infinite mass
-        const auto kinematics = contact_kinematics(g, P.predicted_velocity[p], P.predicted_spin[p],
-                                                   indenter_velocity_, zero);
-        const auto moved = contact_kinematics(g, P.velocity[p], P.spin[p], indenter_velocity_, zero);
+        const auto kinematics = wall_evaluate.kinematics(g, P.predicted_velocity[p],
+                                                         P.predicted_spin[p], indenter_velocity_, zero);
+        const auto moved =
+            wall_evaluate.kinematics(g, P.velocity[p], P.spin[p], indenter_velocity_, zero);
         const auto f = wall_evaluate(g, kinematics, touch, history_dt, temperature, &moved);
         indenter_contacts_.force[p] = f.force_on_i;
         indenter_contacts_.torque[p] = f.torque_on_i;
@@ -464,10 +477,16 @@ void Bed::step() {
   if (!forces_ready_) {
     P.predicted_velocity = P.velocity;
     P.predicted_spin = P.spin;
-    compute_forces(0.0);
+    compute_forces(0.0, pairs_valid(), false);
   }
   const double half = 0.5 * dt_;
-#pragma omp parallel for schedule(static) num_threads(threads_)
+  // The drift also packs the pair loop's record of each particle and finds the largest move since
+  // the pair list was built (one pass over the particles instead of three).
+  const bool list_built = built_at_.size() == n;
+  double largest_move_squared = 0.0;
+  hot_.resize(n);
+#pragma omp parallel for schedule(static) num_threads(threads_) \
+    reduction(max : largest_move_squared)
   for (std::size_t p = 0; p < n; ++p) {
     const Vec3<double> dv = (half * P.inverse_mass[p]) * P.force[p];
     const Vec3<double> dw = (half * P.inverse_inertia[p]) * P.torque[p];
@@ -476,11 +495,16 @@ void Bed::step() {
     P.position[p] += dt_ * P.velocity[p];
     P.predicted_velocity[p] = P.velocity[p] + dv;
     P.predicted_spin[p] = P.spin[p] + dw;
+    pack_hot(p);
+    if (list_built)
+      largest_move_squared =
+          std::max(largest_move_squared, (P.position[p] - built_at_[p]).squaredNorm());
   }
   indenter_centre_ += dt_ * indenter_velocity_;
   time_ += dt_;
   ++steps_;
-  compute_forces(dt_);
+  // Verlet list: valid while no particle moved more than half the skin (as pairs_valid()).
+  compute_forces(dt_, list_built && largest_move_squared <= 0.25 * skin_ * skin_, true);
   bool finite = true;
 #pragma omp parallel for schedule(static) num_threads(threads_) reduction(&& : finite)
   for (std::size_t p = 0; p < n; ++p) {
@@ -728,6 +752,8 @@ void Bed::load_state(binary_io::Reader& in) {
   get_vector(in, pairs_.force_on_i);
   get_vector(in, pairs_.torque_on_i);
   get_vector(in, pairs_.torque_on_j);
+  pairs_.engaged.resize(pairs_.state.size());
+  for (std::size_t k = 0; k < pairs_.state.size(); ++k) pairs_.engaged[k] = pairs_.state[k].in_contact;
   get_vector(in, pairs_.first_entry);
   get_vector(in, pairs_.entries);
   get_vector(in, built_at_);

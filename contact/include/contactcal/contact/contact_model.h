@@ -89,7 +89,7 @@ struct ContactModel {
                             const ContactKinematics<T>* displacement = nullptr) const;
 
   // Calls f(law) once, where law(g, k, s, dt, temperature, displacement) is evaluate() with the
-  // slots fixed at compile time when they are the linear or the chapter's law (with or without
+  // slots fixed at compile time (a FixedSlotLaw; law.kinematics(...) gives the motion it reads) when they are the linear or the chapter's law (with or without
   // adhesion, rolling plus torsion, sintering): a force loop written inside f is then compiled
   // for that law alone, with nothing for the slots that are off (17 instantiations of f, the
   // last one for every other combination, with the run-time slots).
@@ -255,6 +255,35 @@ CONTACTCAL_FLATTEN ContactForces<T> ContactModel<T>::evaluate(const ContactGeome
                           temperature, displacement);
 }
 
+// A law with its sub-models fixed (ContactModel::with_fixed_slots): evaluate_contact for them,
+// and the kinematics it reads (no rolling and torsion velocities when both slots are off).
+template <class T, class Normal, class Adhesion, class Sliding, class Rolling, class Torsion,
+          class Sinter>
+struct FixedSlotLaw {
+  Normal normal;
+  Adhesion adhesion;
+  Sliding sliding;
+  Rolling rolling;
+  Torsion torsion;
+  Sinter sinter;
+  static constexpr bool uses_rolling_or_torsion =
+      !(std::is_same_v<Rolling, NoTorque<T>> && std::is_same_v<Torsion, NoTorque<T>>);
+
+  CONTACTCAL_INLINE ContactForces<T> operator()(const ContactGeometry<T>& g,
+                                                const ContactKinematics<T>& k, ContactState<T>& s,
+                                                double dt, double temperature,
+                                                const ContactKinematics<T>* displacement) const {
+    return evaluate_contact(normal, adhesion, sliding, rolling, torsion, sinter, g, k, s, dt,
+                            temperature, displacement);
+  }
+  CONTACTCAL_INLINE ContactKinematics<T> kinematics(const ContactGeometry<T>& g,
+                                                    const Vec3<T>& velocity_i, const Vec3<T>& spin_i,
+                                                    const Vec3<T>& velocity_j,
+                                                    const Vec3<T>& spin_j) const {
+    return contact_kinematics<T, uses_rolling_or_torsion>(g, velocity_i, spin_i, velocity_j, spin_j);
+  }
+};
+
 namespace detail {
 // The sub-models with_fixed_slots compiles in: the linear and the chapter's law, each with or
 // without adhesion, rolling plus torsion (together: both off or both linear), and sintering (the
@@ -288,13 +317,11 @@ void ContactModel<T>::with_fixed_slots(F&& f) const {
   using Adhesions = detail::FixedAdhesions<T>;
   using Slidings = detail::FixedSlidings<T>;
   using Sinters = detail::FixedSinters<T>;
-  auto law_of = [&](const auto& n, const auto& a, const auto& m, const auto& r, const auto& t,
-                    const auto& si) {
-    return [&](const ContactGeometry<T>& g, const ContactKinematics<T>& k, ContactState<T>& s,
-               double dt, double temperature, const ContactKinematics<T>* displacement)
-               CONTACTCAL_LAMBDA_INLINE {
-                 return evaluate_contact(n, a, m, r, t, si, g, k, s, dt, temperature, displacement);
-               };
+  auto law_of = [](const auto& n, const auto& a, const auto& m, const auto& r, const auto& t,
+                   const auto& si) {
+    return FixedSlotLaw<T, std::decay_t<decltype(n)>, std::decay_t<decltype(a)>,
+                        std::decay_t<decltype(m)>, std::decay_t<decltype(r)>,
+                        std::decay_t<decltype(t)>, std::decay_t<decltype(si)>>{n, a, m, r, t, si};
   };
   if (!has_compiled_form()) {
     // Any other combination: the run-time slots, as evaluate().

@@ -17,7 +17,8 @@ struct ContactKinematics {
 
 // Velocities and angular velocities of i and of the counterpart j (a wall: its translation velocity
 // and zero spin). The surface velocity at the contact is v_k + omega_k x (c - r_k).
-template <class T>
+// WithRollingAndTorsion = false leaves v^ro and v^to zero, for a law without those slots.
+template <class T, bool WithRollingAndTorsion = true>
 CONTACTCAL_INLINE ContactKinematics<T> contact_kinematics(const ContactGeometry<T>& g, const Vec3<T>& velocity_i,
                                         const Vec3<T>& spin_i, const Vec3<T>& velocity_j,
                                         const Vec3<T>& spin_j) {
@@ -25,11 +26,12 @@ CONTACTCAL_INLINE ContactKinematics<T> contact_kinematics(const ContactGeometry<
   const Vec3<T> surface_velocity_i = velocity_i + spin_i.cross(g.to_contact_i);
   const Vec3<T> surface_velocity_j = velocity_j + spin_j.cross(g.to_contact_j);
   const Vec3<T> relative_velocity = surface_velocity_i - surface_velocity_j;
-  const Vec3<T> relative_spin = spin_i - spin_j;
   // Eq. 2
   k.normal_velocity = relative_velocity.dot(g.normal);
   // Eq. 3a
   k.sliding_velocity = relative_velocity - k.normal_velocity * g.normal;
+  if constexpr (!WithRollingAndTorsion) return k;
+  const Vec3<T> relative_spin = spin_i - spin_j;
   // Eq. 3b, with r the reduced radius R* (Luding 2008)
   k.rolling_velocity = g.reduced_radius * relative_spin.cross(g.normal);
   // Eq. 3c

@@ -178,6 +178,11 @@ struct PairList {
   std::vector<Vec3<double>> offset;
   std::vector<ContactState<double>> state;
   std::vector<Vec3<double>> force_on_i, torque_on_i, torque_on_j;  // of the last evaluation
+  // state[k].in_contact, kept apart (one byte a pair) so that the force loop skips the pairs of
+  // the skin that do not touch without reading their history or writing their forces: those are
+  // zero already (an evaluation out of range gives zero, a rebuild starts at zero). Derived from
+  // the states after a rebuild or a restart.
+  std::vector<std::uint8_t> engaged;
   // Per particle, the pairs it belongs to in pair order: entry = 2 * pair + (1 if it is j).
   std::vector<std::uint32_t> first_entry, entries;
   std::size_t size() const { return i.size(); }
@@ -268,7 +273,10 @@ class Bed {
   bool pairs_valid() const;
   void relax_lateral_stress();
   std::uint64_t id_key(std::size_t pair) const;  // (smaller id, larger id) of a pair
-  void compute_forces(double history_dt);
+  // Forces at the current positions; rebuilds the pair list unless it is up to date, and packs
+  // the pair loop's particle records unless the caller did (pack_hot).
+  void compute_forces(double history_dt, bool pairs_up_to_date, bool hot_packed);
+  void pack_hot(std::size_t p);
   Vec3<double> periodic_offset(const Vec3<double>& from, const Vec3<double>& to) const;
 
   ParameterSet parameters_;
@@ -286,7 +294,7 @@ class Bed {
   std::size_t rebuilds_ = 0, steps_ = 0;
 
   Particles particles_;
-  // A per-step copy of what the pair loop reads of each particle (see compute_forces).
+  // A per-step copy of what the pair loop reads of each particle (see pack_hot).
   struct HotBody {
     Vec3<double> position, predicted_velocity, predicted_spin, velocity, spin;
     double radius, mass;

@@ -136,6 +136,22 @@ TEST(Bed, DepositSettlesWithSmallOverlaps) {
   EXPECT_LT(bed.kinetic_energy() / 200.0, threshold);
   EXPECT_LT(bed.largest_overlap_ratio(), 0.01);
   EXPECT_GT(bed.coordination_number(), 3.0) << "not a packing";
+  // The force loop skips the pairs of the skin that are not engaged and relies on their stored
+  // forces being zero (an evaluation out of range gives zero): after a deposit, in which contacts
+  // opened and closed, the flag mirrors the histories and every pair out of contact carries
+  // exactly zero force and torques.
+  const PairList& pairs = bed.pairs();
+  std::size_t out_of_contact = 0;
+  for (std::size_t k = 0; k < pairs.size(); ++k) {
+    ASSERT_EQ(pairs.engaged[k] != 0, pairs.state[k].in_contact) << "pair " << k;
+    if (pairs.state[k].in_contact) continue;
+    ++out_of_contact;
+    ASSERT_EQ(pairs.force_on_i[k].squaredNorm() + pairs.torque_on_i[k].squaredNorm() +
+                  pairs.torque_on_j[k].squaredNorm(),
+              0.0)
+        << "pair " << k;
+  }
+  EXPECT_GT(out_of_contact, 0u) << "no pair of the skin out of contact: nothing was checked";
   // The snapshot and the restart file of the stage are there.
   EXPECT_TRUE(std::filesystem::exists(options.output / "vtk" / "bed_0000.vtu"));
   EXPECT_TRUE(std::filesystem::exists(run.last_restart));

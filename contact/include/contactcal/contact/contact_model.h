@@ -89,10 +89,11 @@ struct ContactModel {
                             const ContactKinematics<T>* displacement = nullptr) const;
 
   // Calls f(law) once, where law(g, k, s, dt, temperature, displacement) is evaluate() with the
-  // slots fixed at compile time (a FixedSlotLaw; law.kinematics(...) gives the motion it reads) when they are the linear or the chapter's law (with or without
-  // adhesion, rolling plus torsion, sintering): a force loop written inside f is then compiled
-  // for that law alone, with nothing for the slots that are off (17 instantiations of f, the
-  // last one for every other combination, with the run-time slots).
+  // slots fixed at compile time (a FixedSlotLaw; law.kinematics(...) gives the motion it reads)
+  // when they are the linear or the chapter's law (with or without adhesion, rolling plus
+  // torsion, sintering): a force loop written inside f is then compiled for that law alone, with
+  // nothing for the slots that are off (17 instantiations of f, the last one for every other
+  // combination, with the run-time slots).
   template <class F>
   void with_fixed_slots(F&& f) const;
   // Whether with_fixed_slots compiles this model's law (else it passes the run-time slots).

@@ -13,12 +13,10 @@
 // Small kernels of the hot contact loop that GCC would otherwise leave out of line.
 #if defined(__GNUC__)
 #define CONTACTCAL_INLINE inline __attribute__((always_inline))
-#define CONTACTCAL_LAMBDA_INLINE __attribute__((always_inline))
 #define CONTACTCAL_FLATTEN __attribute__((flatten))
 #else
 #define CONTACTCAL_FLATTEN
 #define CONTACTCAL_INLINE inline
-#define CONTACTCAL_LAMBDA_INLINE
 #endif
 
 namespace contactcal {

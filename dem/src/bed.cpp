@@ -752,8 +752,6 @@ void Bed::load_state(binary_io::Reader& in) {
   get_vector(in, pairs_.force_on_i);
   get_vector(in, pairs_.torque_on_i);
   get_vector(in, pairs_.torque_on_j);
-  pairs_.engaged.resize(pairs_.state.size());
-  for (std::size_t k = 0; k < pairs_.state.size(); ++k) pairs_.engaged[k] = pairs_.state[k].in_contact;
   get_vector(in, pairs_.first_entry);
   get_vector(in, pairs_.entries);
   get_vector(in, built_at_);
@@ -765,8 +763,19 @@ void Bed::load_state(binary_io::Reader& in) {
   get_vector(in, neck_reference_);
   const std::size_t n = P.size();
   if (P.velocity.size() != n || wall_.state.size() != n || indenter_contacts_.state.size() != n ||
-      pairs_.first_entry.size() != (pairs_.size() ? n + 1 : pairs_.first_entry.size()))
+      pairs_.first_entry.size() != (pairs_.size() ? n + 1 : pairs_.first_entry.size()) ||
+      pairs_.j.size() != pairs_.size() || pairs_.offset.size() != pairs_.size() ||
+      pairs_.state.size() != pairs_.size() || pairs_.force_on_i.size() != pairs_.size() ||
+      pairs_.torque_on_i.size() != pairs_.size() || pairs_.torque_on_j.size() != pairs_.size())
     throw InputError("restart file is inconsistent (array sizes differ)");
+  // The force loop never rewrites a pair that is not engaged: its forces must be zero, as every
+  // file this code writes has them; a file that says otherwise is not trusted.
+  pairs_.engaged.resize(pairs_.size());
+  for (std::size_t k = 0; k < pairs_.size(); ++k) {
+    pairs_.engaged[k] = pairs_.state[k].in_contact;
+    if (!pairs_.engaged[k])
+      pairs_.force_on_i[k] = pairs_.torque_on_i[k] = pairs_.torque_on_j[k] = Vec3<double>::Zero();
+  }
   forces_ready_ = flags & 4u;
 }
 

@@ -180,8 +180,8 @@ struct PairList {
   std::vector<Vec3<double>> force_on_i, torque_on_i, torque_on_j;  // of the last evaluation
   // state[k].in_contact, kept apart (one byte a pair) so that the force loop skips the pairs of
   // the skin that do not touch without reading their history or writing their forces: those are
-  // zero already (an evaluation out of range gives zero, a rebuild starts at zero). Derived from
-  // the states after a rebuild or a restart.
+  // zero already (an evaluation out of range gives zero, a rebuild starts at zero, a restart sets
+  // them to zero). Derived from the states after a rebuild or a restart.
   std::vector<std::uint8_t> engaged;
   // Per particle, the pairs it belongs to in pair order: entry = 2 * pair + (1 if it is j).
   std::vector<std::uint32_t> first_entry, entries;

@@ -1,13 +1,32 @@
 include(GoogleTest)
 
+# contactcal_test(name [COST seconds]): COST, the longest of its tests, makes ctest start the long
+# ones first (a fresh clone has no timing data, and a long test started last runs alone).
 function(contactcal_test name)
-  add_executable(${name} ${name}.cpp ${ARGN})
+  cmake_parse_arguments(PARSE_ARGV 1 ARG "" "COST" "")
+  if(NOT ARG_COST)
+    set(ARG_COST 0)
+  endif()
+  add_executable(${name} ${name}.cpp)
   target_link_libraries(${name} PRIVATE contactcal_experiments contactcal_data contactcal_fit contactcal_dem
                         GTest::gtest_main)
   target_compile_definitions(${name} PRIVATE
     CONTACTCAL_SOURCE_DIR="${CMAKE_SOURCE_DIR}"
     CONTACTCAL_CALIBRATE="$<TARGET_FILE:calibrate>")
-  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60)
+  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES COST ${ARG_COST})
+  # The physics under test runs in the libraries, built -O3 as users build them; the test files
+  # are assertions around them, and -O1 takes a third off their compile time.
+  target_compile_options(${name} PRIVATE $<$<CONFIG:Release>:-O1>)
+  # One precompiled header for all tests (they share flags): parsing gtest, Eigen and the contact
+  # headers was 55-70% of each test file's compile time.
+  if(NOT CONTACTCAL_TEST_PCH)
+    set(CONTACTCAL_TEST_PCH ${name} PARENT_SCOPE)
+    target_precompile_headers(${name} PRIVATE <gtest/gtest.h> <Eigen/Dense> <filesystem> <fstream>
+      <sstream> <iostream> <contactcal/contact/contact_model.h> <contactcal/contact/parameter_set.h>
+      <contactcal/experiments/integrator.h> <contactcal/data/parameter_file.h>)
+  else()
+    target_precompile_headers(${name} REUSE_FROM ${CONTACTCAL_TEST_PCH})
+  endif()
 endfunction()
 
 contactcal_test(materials_test)
@@ -23,7 +42,7 @@ contactcal_test(integrator_test)
 contactcal_test(impact_test)
 contactcal_test(parameter_file_test)
 contactcal_test(atomic_file_test)
-contactcal_test(cli_test)
+contactcal_test(cli_test COST 80)
 add_dependencies(cli_test calibrate generate_datasets)
 contactcal_test(indent_test)
 contactcal_test(pull_off_test)
@@ -36,6 +55,6 @@ contactcal_test(table_test)
 contactcal_test(fit_test)
 contactcal_test(export_test)
 contactcal_test(campaign_test)
-contactcal_test(bed_test)
+contactcal_test(bed_test COST 70)
 contactcal_test(error_catalogue_test)
 add_dependencies(error_catalogue_test calibrate)

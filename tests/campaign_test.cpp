@@ -27,7 +27,7 @@ std::string error_of(const std::string& text) {
 }
 
 TEST(Campaign, TheBundledCampaignReadsAndNamesItsFiles) {
-  const Campaign c = read_campaign(std::string(CONTACTCAL_SOURCE_DIR) + "/data/sets/campaign.json");
+  const Campaign c = read_campaign(CONTACTCAL_SOURCE_DIR "/data/sets/campaign.json");
   ASSERT_EQ(c.fits.size(), 20u);
   EXPECT_EQ(c.fits.front().name, "sliding_untreated");
   EXPECT_EQ(c.fits.front().files.front().filename(), "sliding_untreated.csv");

@@ -168,4 +168,8 @@ void ParameterSet::check() const {
   (void)particle_wall();
 }
 
+template ContactForces<double> ContactModel<double>::evaluate(
+    const ContactGeometry<double>&, const ContactKinematics<double>&, ContactState<double>&,
+    double, double, const ContactKinematics<double>*) const;
+
 }  // namespace contactcal

@@ -94,7 +94,7 @@ Curve simulate_friction_loop(const ParameterSet& parameters, const FrictionLoopC
   FrictionRig rig(parameters, config);
   Curve curve;
   curve.protocol = "friction_loop";
-  curve.notes.push_back(std::string("time scaling: ") + std::string(kFrictionLoopScaling));
+  curve.notes.push_back(time_scaling_note(kFrictionLoopScaling));
   const auto c_time = curve.add_column("time", "s");
   const auto c_displacement = curve.add_column("displacement", "m");
   const auto c_lateral = curve.add_column("lateral_force", "N");

@@ -4,6 +4,7 @@
 #include <cmath>
 
 #include "contactcal/experiments/integrator.h"
+#include "contactcal/experiments/protocol_support.h"
 
 namespace contactcal {
 
@@ -40,7 +41,7 @@ Curve simulate_indent(const ParameterSet& parameters, const IndentConfig& config
 
   Curve curve;
   curve.protocol = "indent";
-  curve.notes.push_back(std::string("time scaling: ") + std::string(kIndentScaling));
+  curve.notes.push_back(time_scaling_note(kIndentScaling));
   const auto c_time = curve.add_column("time", "s");
   const auto c_displacement = curve.add_column("displacement", "m");
   const auto c_load = curve.add_column("normal_load", "N");

@@ -113,4 +113,10 @@ std::string setting_name(const std::string& protocol, const std::string& name) {
   return "protocol." + name + " (" + protocol + ")";
 }
 
+std::string time_scaling_note(std::string_view scaling) {
+  std::string note = "time scaling: ";
+  note.append(scaling);
+  return note;
+}
+
 }  // namespace contactcal

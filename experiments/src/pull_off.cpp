@@ -4,6 +4,7 @@
 #include <cmath>
 
 #include "contactcal/experiments/integrator.h"
+#include "contactcal/experiments/protocol_support.h"
 
 namespace contactcal {
 
@@ -28,7 +29,7 @@ Curve simulate_pull_off(const ParameterSet& parameters, const PullOffConfig& con
 
   Curve curve;
   curve.protocol = "pull_off";
-  curve.notes.push_back(std::string("time scaling: ") + std::string(kPullOffScaling));
+  curve.notes.push_back(time_scaling_note(kPullOffScaling));
   const auto c_time = curve.add_column("time", "s");
   const auto c_separation = curve.add_column("separation", "m");
   const auto c_force = curve.add_column("normal_force", "N");

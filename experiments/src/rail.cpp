@@ -35,7 +35,7 @@ Curve simulate_rail(const ParameterSet& rail, const ParameterSet& indenter,
 
   Curve curve;
   curve.protocol = "rail";
-  curve.notes.push_back(std::string("time scaling: ") + std::string(kRailScaling));
+  curve.notes.push_back(time_scaling_note(kRailScaling));
   drive_flat_indenter(system, top, config, curve);
   curve.results.push_back({"rail_angle", alpha, "rad", "inclination of the rail walls"});
   // The rail contacts' normal loads: F / (2 cos alpha) only without friction; the sliding springs

@@ -27,7 +27,7 @@ Curve simulate_rolling(const ParameterSet& substrate, const ParameterSet& indent
 
   Curve curve;
   curve.protocol = "rolling";
-  curve.notes.push_back(std::string("time scaling: ") + std::string(kRollingScaling));
+  curve.notes.push_back(time_scaling_note(kRollingScaling));
   drive_flat_indenter(system, top, config, curve);
   return curve;
 }

@@ -4,6 +4,7 @@
 #include <cmath>
 
 #include "contactcal/experiments/integrator.h"
+#include "contactcal/experiments/protocol_support.h"
 
 namespace contactcal {
 
@@ -88,7 +89,7 @@ Curve simulate_sinter(const ParameterSet& parameters, const SinterConfig& config
 
   Curve curve;
   curve.protocol = "sinter";
-  curve.notes.push_back(std::string("time scaling: ") + std::string(kSinterScaling));
+  curve.notes.push_back(time_scaling_note(kSinterScaling));
   const auto c_time = curve.add_column("time", "s");
   const auto c_temperature = curve.add_column("temperature", "K");
   const auto c_overlap = curve.add_column("overlap", "m");

@@ -256,6 +256,12 @@ CONTACTCAL_FLATTEN ContactForces<T> ContactModel<T>::evaluate(const ContactGeome
                           temperature, displacement);
 }
 
+// Compiled once for double, in src/contact_model.cpp (the flattened body is large; the callers
+// of the double law are the two-body integrator and tests, one call per contact and step).
+extern template ContactForces<double> ContactModel<double>::evaluate(
+    const ContactGeometry<double>&, const ContactKinematics<double>&, ContactState<double>&,
+    double, double, const ContactKinematics<double>*) const;
+
 // A law with its sub-models fixed (ContactModel::with_fixed_slots): evaluate_contact for them,
 // and the kinematics it reads (no rolling and torsion velocities when both slots are off).
 template <class T, class Normal, class Adhesion, class Sliding, class Rolling, class Torsion,

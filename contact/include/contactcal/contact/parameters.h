@@ -92,17 +92,6 @@ inline std::string join(std::span<const std::string_view> items) {
 
 }  // namespace detail
 
-inline std::string Range::describe() const {
-  using detail::format_number;
-  const bool has_lower = std::isfinite(lower);
-  const bool has_upper = std::isfinite(upper);
-  if (has_lower && has_upper)
-    return std::string(lower_inclusive ? "[" : "(") + format_number(lower) + ", " +
-           format_number(upper) + (upper_inclusive ? "]" : ")");
-  if (has_lower) return std::string(lower_inclusive ? ">= " : "> ") + format_number(lower);
-  if (has_upper) return std::string(upper_inclusive ? "<= " : "< ") + format_number(upper);
-  return "any finite number";
-}
 
 // Sets every parameter of `model` to its default (NaN for required ones).
 template <class Model>

@@ -484,4 +484,8 @@ int TwoBodySystem<T>::quasi_static_step() {
   return iteration;
 }
 
+// Compiled once, in src/integrator.cpp: every protocol uses the double system, and each of their
+// files compiling it (with the flattened contact law inside) again took 10-15 s of the build.
+extern template class TwoBodySystem<double>;
+
 }  // namespace contactcal

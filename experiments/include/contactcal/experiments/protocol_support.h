@@ -4,6 +4,7 @@
 
 #include <cmath>
 #include <string>
+#include <string_view>
 #include <vector>
 
 #include "contactcal/contact/curve.h"
@@ -45,5 +46,8 @@ void drive_flat_indenter(TwoBodySystem<double>& system, std::size_t indenter,
 
 // Prescribed values take SI numbers; a protocol names the offending setting in its messages.
 std::string setting_name(const std::string& protocol, const std::string& name);
+
+// The curve note "time scaling: <how the protocol scaled its time>" every protocol writes.
+std::string time_scaling_note(std::string_view scaling);
 
 }  // namespace contactcal

@@ -212,8 +212,10 @@ CONTACTCAL_INLINE ContactForces<T> evaluate_contact(
                      s);
     });
     out.force_on_i += out.sliding_force;
-    out.torque_on_i = g.to_contact_i.cross(out.sliding_force);
-    out.torque_on_j = -g.to_contact_j.cross(out.sliding_force);
+    // (c - r_i) x f on i and -(c - r_j) x f on j, the levers along n (ContactGeometry).
+    const Vec3<T> normal_cross_force = g.normal.cross(out.sliding_force);
+    out.torque_on_i = -g.lever_i * normal_cross_force;
+    out.torque_on_j = -g.lever_j * normal_cross_force;
   }
   if (!slot_is_none(rolling)) {
     s.rolling_spring = rotate_into_tangent_plane(s.rolling_spring, g.normal);

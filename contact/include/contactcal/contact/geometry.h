@@ -22,6 +22,11 @@ struct ContactGeometry {
   Vec3<T> contact_point = Vec3<T>::Zero();
   Vec3<T> to_contact_i = Vec3<T>::Zero();
   Vec3<T> to_contact_j = Vec3<T>::Zero();
+  // The lever arms lie along the normal: to_contact_i = -lever_i n (lever_i = r_i - delta/2) and
+  // to_contact_j = lever_j n (r_j - delta/2; 0 for a wall), so that one cross product with n
+  // serves both bodies in the kinematics and the torques.
+  T lever_i{};
+  T lever_j{};
   // Reduced radius R* = r_i r_j / (r_i + r_j); for a wall R* = r_i (reading notes).
   T reduced_radius{};
   // Harmonic-mean radius r_bar = 2 r_i r_j / (r_i + r_j) = 2 R*; for a wall r_bar = 2 r_i.
@@ -55,6 +60,8 @@ CONTACTCAL_INLINE ContactGeometry<T> sphere_sphere_geometry(const Vec3<T>& centr
   g.contact_point = centre_i - corrected_radius_i * g.normal;
   g.to_contact_i = g.contact_point - centre_i;
   g.to_contact_j = g.contact_point - centre_j;
+  g.lever_i = corrected_radius_i;
+  g.lever_j = radius_j - 0.5 * g.overlap;
   // R* = r_i r_j / (r_i + r_j) and m_ij = m_i m_j / (m_i + m_j), sharing one division.
   const T radius_sum = radius_i + radius_j, mass_sum = mass_i + mass_j;
   const T inverse = 1.0 / (radius_sum * mass_sum);
@@ -76,6 +83,7 @@ CONTACTCAL_INLINE ContactGeometry<T> sphere_wall_geometry(const Vec3<T>& centre_
   const T corrected_radius_i = radius_i - 0.5 * g.overlap;
   g.contact_point = centre_i - corrected_radius_i * g.normal;
   g.to_contact_i = g.contact_point - centre_i;
+  g.lever_i = corrected_radius_i;
   g.reduced_radius = radius_i;
   g.harmonic_mean_radius = 2.0 * radius_i;
   g.effective_mass = mass_i;

@@ -23,9 +23,10 @@ CONTACTCAL_INLINE ContactKinematics<T> contact_kinematics(const ContactGeometry<
                                         const Vec3<T>& spin_i, const Vec3<T>& velocity_j,
                                         const Vec3<T>& spin_j) {
   ContactKinematics<T> k;
-  const Vec3<T> surface_velocity_i = velocity_i + spin_i.cross(g.to_contact_i);
-  const Vec3<T> surface_velocity_j = velocity_j + spin_j.cross(g.to_contact_j);
-  const Vec3<T> relative_velocity = surface_velocity_i - surface_velocity_j;
+  // (v_i + omega_i x (c - r_i)) - (v_j + omega_j x (c - r_j)) with c - r_i = -lever_i n and
+  // c - r_j = lever_j n: v_i - v_j - (lever_i omega_i + lever_j omega_j) x n.
+  const Vec3<T> relative_velocity =
+      velocity_i - velocity_j - (g.lever_i * spin_i + g.lever_j * spin_j).cross(g.normal);
   // Eq. 2
   k.normal_velocity = relative_velocity.dot(g.normal);
   // Eq. 3a

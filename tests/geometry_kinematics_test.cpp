@@ -18,8 +18,8 @@ TEST(Geometry, SphereSphereOverlapNormalAndRadii) {
   EXPECT_DOUBLE_EQ(g.effective_mass, 12.0 / 8.0);  // m_i m_j/(m_i + m_j), not m_i m_i
   // Contact point c = r_i - (r_i - delta/2) n.
   EXPECT_NEAR(g.contact_point.z(), 2.9 - 0.95, 1e-15);
-  EXPECT_TRUE(g.to_contact_i.isApprox(V(0, 0, -0.95)));
-  EXPECT_TRUE(g.to_contact_j.isApprox(V(0, 0, 1.95)));
+  EXPECT_TRUE(g.to_contact_i().isApprox(V(0, 0, -0.95)));
+  EXPECT_TRUE(g.to_contact_j().isApprox(V(0, 0, 1.95)));
   // The levers the kinematics and torques use: c - r_i = -lever_i n, c - r_j = lever_j n, i.e.
   // r_i - delta/2 and r_j - delta/2 (1e-15: round-off on lengths of 1-2).
   EXPECT_NEAR(g.lever_i, 0.95, 1e-15);
@@ -40,7 +40,7 @@ TEST(Geometry, SphereWallUsesTheOutwardNormalAndTheParticleAsReference) {
   // Lever r_i - delta/2 on the particle; none on the wall.
   EXPECT_NEAR(g.lever_i, 0.85, 1e-15);
   EXPECT_EQ(g.lever_j, 0.0);
-  EXPECT_TRUE(g.to_contact_i.isApprox(-0.85 * n));
+  EXPECT_TRUE(g.to_contact_i().isApprox(-0.85 * n));
   // Contact radius a = sqrt(R* delta); neck x = sqrt(r_bar delta) = sqrt(2) a.
   EXPECT_NEAR(g.contact_radius(), std::sqrt(0.3), 1e-15);
   EXPECT_NEAR(g.neck_radius(), std::sqrt(2.0) * g.contact_radius(), 1e-15);

@@ -5,8 +5,8 @@
 //    (n = (r_i - r_j) / |r_i - r_j|, or the wall's outward normal);
 //  - `overlap` delta > 0 in contact, < 0 for a gap;
 //  - `contact_point` c = r_i - (r_i - delta/2) n (the chapter's corrected radius r_i - delta/2);
-//  - `to_contact_i` = c - r_i, the lever arm of a force acting on i at c (the chapter's branch
-//    vector is its negative), and `to_contact_j` = c - r_j for a second sphere.
+//  - `to_contact_i()` = c - r_i = -lever_i n, the lever arm of a force acting on i at c (the
+//    chapter's branch vector is its negative), and `to_contact_j()` = c - r_j = lever_j n.
 #pragma once
 
 #include <cmath>
@@ -20,11 +20,9 @@ struct ContactGeometry {
   T overlap{};
   Vec3<T> normal = Vec3<T>::UnitZ().template cast<T>();
   Vec3<T> contact_point = Vec3<T>::Zero();
-  Vec3<T> to_contact_i = Vec3<T>::Zero();
-  Vec3<T> to_contact_j = Vec3<T>::Zero();
-  // The lever arms lie along the normal: to_contact_i = -lever_i n (lever_i = r_i - delta/2) and
-  // to_contact_j = lever_j n (r_j - delta/2; 0 for a wall), so that one cross product with n
-  // serves both bodies in the kinematics and the torques.
+  // The lever arms lie along the normal, so their lengths say all: c - r_i = -lever_i n with
+  // lever_i = r_i - delta/2, c - r_j = lever_j n with lever_j = r_j - delta/2 (0 for a wall). One
+  // cross product with n then serves both bodies in the kinematics and the torques.
   T lever_i{};
   T lever_j{};
   // Reduced radius R* = r_i r_j / (r_i + r_j); for a wall R* = r_i (reading notes).
@@ -33,6 +31,9 @@ struct ContactGeometry {
   T harmonic_mean_radius{};
   // Effective mass m_ij = m_i m_j / (m_i + m_j) (chapter, printed m_i m_i); for a wall m_i.
   T effective_mass{};
+
+  Vec3<T> to_contact_i() const { return -lever_i * normal; }
+  Vec3<T> to_contact_j() const { return lever_j * normal; }
 
   // Hertz contact radius a = sqrt(R* delta) (chapter "Normal Contact Force"), 0 out of contact.
   T contact_radius() const {
@@ -58,8 +59,6 @@ CONTACTCAL_INLINE ContactGeometry<T> sphere_sphere_geometry(const Vec3<T>& centr
   if (distance > 0.0) g.normal = separation / distance;
   const T corrected_radius_i = radius_i - 0.5 * g.overlap;
   g.contact_point = centre_i - corrected_radius_i * g.normal;
-  g.to_contact_i = g.contact_point - centre_i;
-  g.to_contact_j = g.contact_point - centre_j;
   g.lever_i = corrected_radius_i;
   g.lever_j = radius_j - 0.5 * g.overlap;
   // R* = r_i r_j / (r_i + r_j) and m_ij = m_i m_j / (m_i + m_j), sharing one division.
@@ -72,7 +71,7 @@ CONTACTCAL_INLINE ContactGeometry<T> sphere_sphere_geometry(const Vec3<T>& centr
 }
 
 // A sphere i and a plane through `wall_point` with outward unit normal `wall_normal`; the sphere is
-// on the outward side. The plane is rigid and of infinite mass; `to_contact_j` is left zero.
+// on the outward side. The plane is rigid and of infinite mass; `lever_j` is left zero.
 template <class T>
 CONTACTCAL_INLINE ContactGeometry<T> sphere_wall_geometry(const Vec3<T>& centre_i, T radius_i, T mass_i,
                                         const Vec3<T>& wall_point, const Vec3<T>& wall_normal) {
@@ -82,7 +81,6 @@ CONTACTCAL_INLINE ContactGeometry<T> sphere_wall_geometry(const Vec3<T>& centre_
   g.normal = wall_normal;
   const T corrected_radius_i = radius_i - 0.5 * g.overlap;
   g.contact_point = centre_i - corrected_radius_i * g.normal;
-  g.to_contact_i = g.contact_point - centre_i;
   g.lever_i = corrected_radius_i;
   g.reduced_radius = radius_i;
   g.harmonic_mean_radius = 2.0 * radius_i;

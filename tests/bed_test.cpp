@@ -444,7 +444,7 @@ TEST(Bed, RestartFileErrorsNameTheFileAndWhatWasFound) {
   std::filesystem::remove_all(dir);
 }
 
-TEST(Bed, NeckCurveDoesNotDependOnTheMassScale) {
+TEST(Bed, NeckCurveChangesByUnderTwoPercentWithTheMassScale) {
   // The mass scale slows the dynamics (t_c ~ sqrt(m)), not the sintering: the same packing
   // sintered at mass_scale 1e11 and 4e11 (t_c twice as long) must give the same mean neck radius.
   // 2%: the heavier mass gives slightly larger necks after 2 s, by an amount that depends on the

@@ -446,11 +446,12 @@ TEST(Bed, RestartFileErrorsNameTheFileAndWhatWasFound) {
 
 TEST(Bed, NeckCurveChangesByUnderTwoPercentWithTheMassScale) {
   // The mass scale slows the dynamics (t_c ~ sqrt(m)), not the sintering: the same packing
-  // sintered at mass_scale 1e11 and 4e11 (t_c twice as long) must give the same mean neck radius.
-  // 2%: the heavier mass gives slightly larger necks after 2 s, by an amount that depends on the
-  // packing. Measured on 8 packings (seeds 1-4, each with the code of c85b1fe and with a change
-  // at the level of round-off, which reshuffles the deposits): 0.06% to 1.09%, mean 0.52%, never
-  // smaller. This test's packing gave 0.23% and 1.09% in those two builds.
+  // sintered at mass_scale 1e11 and 4e11 (t_c twice as long) must give nearly the same mean neck
+  // radius. Not exactly: the heavier mass gives slightly larger necks after 2 s, by an amount that
+  // depends on the packing. 2% bounds what was measured on 8 packings (seeds 1-4, each deposited
+  // by the code of c85b1fe and of b29b848, whose lever-arm kinematics differ at round-off, which
+  // reshuffles the deposits): 0.06% to 1.09%, mean 0.52%, never smaller. This test's packing gave
+  // 0.23% and 1.09% in those two builds.
   const ParameterSet p = bed_contact({"sinter.tau=33.3"});
   BedConfig config = small_bed(200);
   BedRun deposited(p, config, {Stage::deposit});

@@ -768,8 +768,8 @@ void Bed::load_state(binary_io::Reader& in) {
       pairs_.state.size() != pairs_.size() || pairs_.force_on_i.size() != pairs_.size() ||
       pairs_.torque_on_i.size() != pairs_.size() || pairs_.torque_on_j.size() != pairs_.size())
     throw InputError("restart file is inconsistent (array sizes differ)");
-  // The force loop never rewrites a pair that is not engaged: its forces must be zero, as every
-  // file this code writes has them; a file that says otherwise is not trusted.
+  // The force loop never rewrites a pair that is not engaged: its forces must be zero. Every file
+  // this code writes has them zero; they are set to zero here so that no file can break that.
   pairs_.engaged.resize(pairs_.size());
   for (std::size_t k = 0; k < pairs_.size(); ++k) {
     pairs_.engaged[k] = pairs_.state[k].in_contact;

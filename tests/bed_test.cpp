@@ -146,8 +146,8 @@ TEST(Bed, DepositSettlesWithSmallOverlaps) {
     ASSERT_EQ(pairs.engaged[k] != 0, pairs.state[k].in_contact) << "pair " << k;
     if (pairs.state[k].in_contact) continue;
     ++out_of_contact;
-    ASSERT_EQ(pairs.force_on_i[k].squaredNorm() + pairs.torque_on_i[k].squaredNorm() +
-                  pairs.torque_on_j[k].squaredNorm(),
+    ASSERT_EQ(pairs.load[k][0].force.squaredNorm() + pairs.load[k][0].torque.squaredNorm() +
+                  pairs.load[k][1].force.squaredNorm() + pairs.load[k][1].torque.squaredNorm(),
               0.0)
         << "pair " << k;
   }

@@ -189,7 +189,7 @@ Vec3<double> Bed::periodic_offset(const Vec3<double>& from, const Vec3<double>& 
 
 // What the pair loop reads of a particle, packed in one record: a neighbour then costs two or
 // three cache lines instead of one per array.
-void Bed::pack_hot(std::size_t p) {
+CONTACTCAL_INLINE void Bed::pack_hot(std::size_t p) {
   const auto& P = particles_;
   hot_[p] = {P.position[p], P.predicted_velocity[p], P.predicted_spin[p], P.velocity[p],
              P.spin[p],     P.radius[p],             P.mass[p]};
@@ -332,9 +332,8 @@ void Bed::rebuild_pairs() {
     next.offset[k] = periodic_offset(P.position[next.i[k]], P.position[next.j[k]]);
   next.engaged.resize(count);
   for (std::size_t k = 0; k < count; ++k) next.engaged[k] = next.state[k].in_contact;
-  next.force_on_i.assign(count, Vec3<double>::Zero());
-  next.torque_on_i.assign(count, Vec3<double>::Zero());
-  next.torque_on_j.assign(count, Vec3<double>::Zero());
+  next.load.assign(count, {PairList::Load{Vec3<double>::Zero(), Vec3<double>::Zero()},
+                           PairList::Load{Vec3<double>::Zero(), Vec3<double>::Zero()}});
   // Per-particle entries in pair order, for the deterministic gather.
   next.first_entry.assign(n + 1, 0);
   for (std::size_t k = 0; k < count; ++k) {
@@ -376,10 +375,11 @@ void Bed::compute_forces(double history_dt, bool pairs_up_to_date, bool hot_pack
       for (std::size_t p = 0; p < n; ++p) pack_hot(p);
     }
     // The law compiled for its sub-models, nothing for the slots that are off
-    // (ContactModel::with_fixed_slots).
+    // (ContactModel::with_fixed_slots), and flattened as ContactModel::evaluate is: left to its
+    // heuristics, GCC calls Eigen's small functions out of line part-way through the loop.
     // No barrier after it: the wall loop touches none of its data, and a thread done with its
     // pairs starts on its particles' walls (the gather's barrier waits for both).
-    pair_law_.with_fixed_slots([&](const auto& pair_evaluate) {
+    pair_law_.with_fixed_slots([&](const auto& pair_evaluate) CONTACTCAL_FLATTEN {
 #pragma omp for schedule(dynamic, 256) nowait
       for (std::size_t k = 0; k < pair_count; ++k) {
         const HotBody& a = hot_[pairs_.i[k]];
@@ -396,15 +396,17 @@ void Bed::compute_forces(double history_dt, bool pairs_up_to_date, bool hot_pack
                                                          b.predicted_velocity, b.predicted_spin);
         const auto moved = pair_evaluate.kinematics(g, a.velocity, a.spin, b.velocity, b.spin);
         const auto f = pair_evaluate(g, kinematics, state, history_dt, temperature, &moved);
-        pairs_.force_on_i[k] = f.force_on_i;
-        pairs_.torque_on_i[k] = f.torque_on_i;
-        pairs_.torque_on_j[k] = f.torque_on_j;
+        auto& load = pairs_.load[k];
+        load[0].force = f.force_on_i;
+        load[0].torque = f.torque_on_i;
+        load[1].force = -f.force_on_i;
+        load[1].torque = f.torque_on_j;
         pairs_.engaged[k] = state.in_contact;
       }
     });
 
     // Base wall z = 0 and the indenter: one history per particle.
-    wall_law_.with_fixed_slots([&](const auto& wall_evaluate) {
+    wall_law_.with_fixed_slots([&](const auto& wall_evaluate) CONTACTCAL_FLATTEN {
 #pragma omp for schedule(static)
       for (std::size_t p = 0; p < n; ++p) {
         auto& state = wall_.state[p];
@@ -451,15 +453,12 @@ void Bed::compute_forces(double history_dt, bool pairs_up_to_date, bool hot_pack
       // the particles from rolling into place and leaves the deposited layer about 6% thicker
       // (measured against the exported LAMMPS deck: 16.4 um against 15.5 um for 200 particles).
       if (drag > 0.0) force -= (drag * P.mass[p]) * P.predicted_velocity[p];
+      // No branch on the side (i or j), which is as good as random in pair order.
       for (std::uint32_t e = pairs_.first_entry[p]; e < pairs_.first_entry[p + 1]; ++e) {
-        const std::uint32_t entry = pairs_.entries[e], k = entry >> 1;
-        if (entry & 1u) {
-          force -= pairs_.force_on_i[k];
-          torque += pairs_.torque_on_j[k];
-        } else {
-          force += pairs_.force_on_i[k];
-          torque += pairs_.torque_on_i[k];
-        }
+        const std::uint32_t entry = pairs_.entries[e];
+        const PairList::Load& load = pairs_.load[entry >> 1][entry & 1u];
+        force += load.force;
+        torque += load.torque;
       }
       P.force[p] = force;
       P.torque[p] = torque;
@@ -552,7 +551,8 @@ double Bed::lateral_stress() const {
   double virial = 0.0;
   for (std::size_t k = 0; k < pairs_.size(); ++k) {
     const Vec3<double> branch = P.position[pairs_.i[k]] - (P.position[pairs_.j[k]] + pairs_.offset[k]);
-    virial += pairs_.force_on_i[k].x() * branch.x() + pairs_.force_on_i[k].y() * branch.y();
+    const Vec3<double>& force = pairs_.load[k][0].force;
+    virial += force.x() * branch.x() + force.y() * branch.y();
   }
   const double volume = box_ * box_ * layer_thickness();
   return volume > 0.0 ? virial / (2.0 * volume) : 0.0;
@@ -706,9 +706,15 @@ void Bed::save_state(std::vector<char>& out) const {
   put_vector(out, pairs_.j);
   put_vector(out, pairs_.offset);
   put_vector(out, pairs_.state);
-  put_vector(out, pairs_.force_on_i);
-  put_vector(out, pairs_.torque_on_i);
-  put_vector(out, pairs_.torque_on_j);
+  // The file keeps three arrays (force on i, torque on i, torque on j); the force on j is -f_i.
+  auto put_column = [&](int side, Vec3<double> PairList::Load::*field) {
+    std::vector<Vec3<double>> column(pairs_.size());
+    for (std::size_t k = 0; k < pairs_.size(); ++k) column[k] = pairs_.load[k][side].*field;
+    put_vector(out, column);
+  };
+  put_column(0, &PairList::Load::force);
+  put_column(0, &PairList::Load::torque);
+  put_column(1, &PairList::Load::torque);
   put_vector(out, pairs_.first_entry);
   put_vector(out, pairs_.entries);
   put_vector(out, built_at_);
@@ -749,9 +755,10 @@ void Bed::load_state(binary_io::Reader& in) {
   get_vector(in, pairs_.j);
   get_vector(in, pairs_.offset);
   get_vector(in, pairs_.state);
-  get_vector(in, pairs_.force_on_i);
-  get_vector(in, pairs_.torque_on_i);
-  get_vector(in, pairs_.torque_on_j);
+  std::vector<Vec3<double>> force_on_i, torque_on_i, torque_on_j;
+  get_vector(in, force_on_i);
+  get_vector(in, torque_on_i);
+  get_vector(in, torque_on_j);
   get_vector(in, pairs_.first_entry);
   get_vector(in, pairs_.entries);
   get_vector(in, built_at_);
@@ -765,16 +772,18 @@ void Bed::load_state(binary_io::Reader& in) {
   if (P.velocity.size() != n || wall_.state.size() != n || indenter_contacts_.state.size() != n ||
       pairs_.first_entry.size() != (pairs_.size() ? n + 1 : pairs_.first_entry.size()) ||
       pairs_.j.size() != pairs_.size() || pairs_.offset.size() != pairs_.size() ||
-      pairs_.state.size() != pairs_.size() || pairs_.force_on_i.size() != pairs_.size() ||
-      pairs_.torque_on_i.size() != pairs_.size() || pairs_.torque_on_j.size() != pairs_.size())
+      pairs_.state.size() != pairs_.size() || force_on_i.size() != pairs_.size() ||
+      torque_on_i.size() != pairs_.size() || torque_on_j.size() != pairs_.size())
     throw InputError("restart file is inconsistent (array sizes differ)");
   // The force loop never rewrites a pair that is not engaged: its forces must be zero. Every file
   // this code writes has them zero; they are set to zero here so that no file can break that.
   pairs_.engaged.resize(pairs_.size());
+  pairs_.load.resize(pairs_.size());
   for (std::size_t k = 0; k < pairs_.size(); ++k) {
     pairs_.engaged[k] = pairs_.state[k].in_contact;
-    if (!pairs_.engaged[k])
-      pairs_.force_on_i[k] = pairs_.torque_on_i[k] = pairs_.torque_on_j[k] = Vec3<double>::Zero();
+    if (!pairs_.engaged[k]) force_on_i[k] = torque_on_i[k] = torque_on_j[k] = Vec3<double>::Zero();
+    pairs_.load[k] = {PairList::Load{force_on_i[k], torque_on_i[k]},
+                      PairList::Load{-force_on_i[k], torque_on_j[k]}};
   }
   forces_ready_ = flags & 4u;
 }

@@ -10,10 +10,16 @@
 #include <Eigen/Geometry>
 #include <cmath>
 
-// Small kernels of the hot contact loop that GCC would otherwise leave out of line.
+// Small kernels of the hot contact loop that GCC would otherwise leave out of line. Flattening is
+// left out of sanitizer builds (scripts/sanitize.sh), which are for finding faults, not speed: the
+// bed's flattened force loops alone took GCC 12 over 15 minutes to compile under ASan.
 #if defined(__GNUC__)
 #define CONTACTCAL_INLINE inline __attribute__((always_inline))
+#if defined(__SANITIZE_ADDRESS__)
+#define CONTACTCAL_FLATTEN
+#else
 #define CONTACTCAL_FLATTEN __attribute__((flatten))
+#endif
 #else
 #define CONTACTCAL_FLATTEN
 #define CONTACTCAL_INLINE inline

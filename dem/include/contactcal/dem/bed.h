@@ -177,7 +177,13 @@ struct PairList {
   std::vector<std::uint32_t> i, j;
   std::vector<Vec3<double>> offset;
   std::vector<ContactState<double>> state;
-  std::vector<Vec3<double>> force_on_i, torque_on_i, torque_on_j;  // of the last evaluation
+  // The force and torque of the last evaluation on each body of a pair, side 0 on i and side 1 on
+  // j (force on j = -force on i), in one record: the per-particle gather reads one side of it
+  // with neither a branch on the side nor a second array.
+  struct Load {
+    Vec3<double> force, torque;
+  };
+  std::vector<std::array<Load, 2>> load;
   // state[k].in_contact, kept apart (one byte a pair) so that the force loop skips the pairs of
   // the skin that do not touch without reading their history or writing their forces: those are
   // zero already (an evaluation out of range gives zero, a rebuild starts at zero, a restart sets

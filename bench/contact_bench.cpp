@@ -85,11 +85,12 @@ void BM_FullContactEvaluationThroughput(benchmark::State& state) {
 BENCHMARK(BM_FullContactEvaluationThroughput);
 
 // The same contacts through ContactModel::with_fixed_slots, as the bed's force loop evaluates
-// them: the law compiled for its sub-models instead of dispatched slot by slot.
+// them: the law compiled for its sub-models instead of dispatched slot by slot, and flattened as
+// the bed's loop is.
 void BM_FullContactEvaluationThroughputFixedSlots(benchmark::State& state) {
   const auto model = full_model();
   ContactBatch batch;
-  model.with_fixed_slots([&](const auto& law) {
+  model.with_fixed_slots([&](const auto& law) CONTACTCAL_FLATTEN {
     for (auto _ : state)
       benchmark::DoNotOptimize(batch.step([&](const auto& g, const auto& k, auto& history) {
         return law(g, k, history, 1e-9, 293.15, nullptr);

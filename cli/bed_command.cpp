@@ -164,7 +164,8 @@ void add_bed_command(CLI::App& app, Action& action) {
               settings_table<dem::BedConfig>("bed.") +
               "Time scaling: masses are multiplied by bed.mass_scale (inertia only: gravity is "
               "divided by it), which keeps the collision time long and the contacts stiff enough;\n"
-              "the neck curve does not depend on it (see the tests). Outputs in DIR: "
+              "the mean neck after 2 s changes by under 2% from 1e11 to 4e11 (see the tests).\n"
+              "Outputs in DIR: "
               "timeseries.csv, indentation.csv, vtk/bed.pvd, plots/, restart_STEP.bin (also written\n"
               "every --checkpoint seconds while the run goes, the latest kept).\n");
   sub->callback([options, sub, &action]() {

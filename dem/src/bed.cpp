@@ -18,6 +18,12 @@ namespace {
 constexpr std::size_t kReferenceParticles = 2178;  // the chapter's bed
 
 double sphere_volume(double r) { return 4.0 / 3.0 * std::numbers::pi * r * r * r; }
+
+// The base wall: the plane z = 0 with outward normal +z.
+ContactGeometry<double> base_wall_geometry(const Vec3<double>& centre, double radius, double mass) {
+  return sphere_wall_geometry(centre, radius, mass, Vec3<double>::Zero().eval(),
+                              Vec3<double>::UnitZ().eval());
+}
 }  // namespace
 
 double BedConfig::box_side() const {
@@ -380,15 +386,25 @@ void Bed::compute_forces(double history_dt, bool pairs_up_to_date, bool hot_pack
     // No barrier after it: the wall loop touches none of its data, and a thread done with its
     // pairs starts on its particles' walls (the gather's barrier waits for both).
     pair_law_.with_fixed_slots([&](const auto& pair_evaluate) CONTACTCAL_FLATTEN {
+      // The arrays as local pointers, kept in registers: read through the vectors, their data
+      // pointers would be loaded again after every store of an Eigen packet or a byte (types that
+      // may alias anything).
+      const HotBody* const hot = hot_.data();
+      const std::uint32_t* const first = pairs_.i.data();
+      const std::uint32_t* const second = pairs_.j.data();
+      const Vec3<double>* const offset = pairs_.offset.data();
+      ContactState<double>* const states = pairs_.state.data();
+      std::array<PairList::Load, 2>* const loads = pairs_.load.data();
+      std::uint8_t* const engaged = pairs_.engaged.data();
 #pragma omp for schedule(dynamic, 256) nowait
       for (std::size_t k = 0; k < pair_count; ++k) {
-        const HotBody& a = hot_[pairs_.i[k]];
-        const HotBody& b = hot_[pairs_.j[k]];
-        const Vec3<double> image = b.position + pairs_.offset[k];
+        const HotBody& a = hot[first[k]];
+        const HotBody& b = hot[second[k]];
+        const Vec3<double> image = b.position + offset[k];
         const double reach = a.radius + b.radius + pair_range;
         // A pair that is not engaged keeps the zero forces of its last evaluation (or rebuild).
-        if (!pairs_.engaged[k] && (a.position - image).squaredNorm() >= reach * reach) continue;
-        ContactState<double>& state = pairs_.state[k];
+        if (!engaged[k] && (a.position - image).squaredNorm() >= reach * reach) continue;
+        ContactState<double>& state = states[k];
         const auto g = sphere_sphere_geometry(a.position, a.radius, a.mass, image, b.radius, b.mass);
         // Dashpots see the predicted end-of-step velocities, springs the half-step ones (as the
         // two-body integrator).
@@ -396,72 +412,95 @@ void Bed::compute_forces(double history_dt, bool pairs_up_to_date, bool hot_pack
                                                          b.predicted_velocity, b.predicted_spin);
         const auto moved = pair_evaluate.kinematics(g, a.velocity, a.spin, b.velocity, b.spin);
         const auto f = pair_evaluate(g, kinematics, state, history_dt, temperature, &moved);
-        auto& load = pairs_.load[k];
+        auto& load = loads[k];
         load[0].force = f.force_on_i;
         load[0].torque = f.torque_on_i;
         load[1].force = -f.force_on_i;
         load[1].torque = f.torque_on_j;
-        pairs_.engaged[k] = state.in_contact;
+        engaged[k] = state.in_contact;
       }
     });
 
     // Base wall z = 0 and the indenter: one history per particle.
     wall_law_.with_fixed_slots([&](const auto& wall_evaluate) CONTACTCAL_FLATTEN {
+      // The packed records and local pointers, as in the pair loop.
+      const HotBody* const hot = hot_.data();
+      ContactState<double>* const wall_states = wall_.state.data();
+      Vec3<double>* const wall_force = wall_.force.data();
+      Vec3<double>* const wall_torque = wall_.torque.data();
+      ContactState<double>* const indenter_states = indenter_contacts_.state.data();
+      Vec3<double>* const indenter_force = indenter_contacts_.force.data();
+      Vec3<double>* const indenter_torque = indenter_contacts_.torque.data();
+      const bool base_wall = base_wall_, indenter = indenter_;
+      const double indenter_radius = indenter_radius_;
+      const Vec3<double> indenter_centre = indenter_centre_, indenter_velocity = indenter_velocity_;
 #pragma omp for schedule(static)
       for (std::size_t p = 0; p < n; ++p) {
-        auto& state = wall_.state[p];
-        if (base_wall_ && (state.in_contact || P.radius[p] - P.position[p].z() > -wall_range)) {
-          const auto g = wall_geometry(p);
-          const auto kinematics =
-              wall_evaluate.kinematics(g, P.predicted_velocity[p], P.predicted_spin[p], zero, zero);
-          const auto moved = wall_evaluate.kinematics(g, P.velocity[p], P.spin[p], zero, zero);
+        const HotBody& body = hot[p];
+        auto& state = wall_states[p];
+        if (base_wall && (state.in_contact || body.radius - body.position.z() > -wall_range)) {
+          const auto g = base_wall_geometry(body.position, body.radius, body.mass);
+          const auto kinematics = wall_evaluate.kinematics(g, body.predicted_velocity,
+                                                           body.predicted_spin, zero, zero);
+          const auto moved = wall_evaluate.kinematics(g, body.velocity, body.spin, zero, zero);
           const auto f = wall_evaluate(g, kinematics, state, history_dt, temperature, &moved);
-          wall_.force[p] = f.force_on_i;
-          wall_.torque[p] = f.torque_on_i;
+          wall_force[p] = f.force_on_i;
+          wall_torque[p] = f.torque_on_i;
         } else {
-          wall_.force[p] = wall_.torque[p] = zero;
+          wall_force[p] = wall_torque[p] = zero;
         }
-        auto& touch = indenter_contacts_.state[p];
-        indenter_contacts_.force[p] = indenter_contacts_.torque[p] = zero;
-        if (!indenter_) continue;
-        const Vec3<double> image =
-            P.position[p] + periodic_offset(indenter_centre_, P.position[p]);
-        const double reach = P.radius[p] + indenter_radius_ + wall_range;
-        if (!touch.in_contact && (image - indenter_centre_).squaredNorm() >= reach * reach) continue;
+        auto& touch = indenter_states[p];
+        indenter_force[p] = indenter_torque[p] = zero;
+        if (!indenter) continue;
+        const Vec3<double> image = body.position + periodic_offset(indenter_centre, body.position);
+        const double reach = body.radius + indenter_radius + wall_range;
+        if (!touch.in_contact && (image - indenter_centre).squaredNorm() >= reach * reach) continue;
         // The indenter is the parameter file's counterpart surface: the particle-wall model.
-        auto g = sphere_sphere_geometry(image, P.radius[p], P.mass[p], indenter_centre_,
-                                        indenter_radius_, P.mass[p]);
-        g.effective_mass = P.mass[p];  // the indenter is rigid and of infinite mass
-        const auto kinematics = wall_evaluate.kinematics(g, P.predicted_velocity[p],
-                                                         P.predicted_spin[p], indenter_velocity_, zero);
+        auto g = sphere_sphere_geometry(image, body.radius, body.mass, indenter_centre,
+                                        indenter_radius, body.mass);
+        g.effective_mass = body.mass;  // the indenter is rigid and of infinite mass
+        const auto kinematics = wall_evaluate.kinematics(g, body.predicted_velocity,
+                                                         body.predicted_spin, indenter_velocity, zero);
         const auto moved =
-            wall_evaluate.kinematics(g, P.velocity[p], P.spin[p], indenter_velocity_, zero);
+            wall_evaluate.kinematics(g, body.velocity, body.spin, indenter_velocity, zero);
         const auto f = wall_evaluate(g, kinematics, touch, history_dt, temperature, &moved);
-        indenter_contacts_.force[p] = f.force_on_i;
-        indenter_contacts_.torque[p] = f.torque_on_i;
+        indenter_force[p] = f.force_on_i;
+        indenter_torque[p] = f.torque_on_i;
       }
     });
 
     // Gather in pair order: the sums do not depend on the thread count.
     const Vec3<double> gravity(0.0, 0.0, -physics_.gravity);
     const double drag = physics_.background_damping;
+    // Local pointers, as in the pair loop.
+    const double* const mass = P.mass.data();
+    const Vec3<double>* const predicted_velocity = P.predicted_velocity.data();
+    const Vec3<double>* const wall_force = wall_.force.data();
+    const Vec3<double>* const wall_torque = wall_.torque.data();
+    const Vec3<double>* const indenter_force = indenter_contacts_.force.data();
+    const Vec3<double>* const indenter_torque = indenter_contacts_.torque.data();
+    const std::uint32_t* const first_entry = pairs_.first_entry.data();
+    const std::uint32_t* const entries = pairs_.entries.data();
+    const std::array<PairList::Load, 2>* const loads = pairs_.load.data();
+    Vec3<double>* const total_force = P.force.data();
+    Vec3<double>* const total_torque = P.torque.data();
 #pragma omp for schedule(static)
     for (std::size_t p = 0; p < n; ++p) {
-      Vec3<double> force = P.mass[p] * gravity + wall_.force[p] + indenter_contacts_.force[p];
-      Vec3<double> torque = wall_.torque[p] + indenter_contacts_.torque[p];
+      Vec3<double> force = mass[p] * gravity + wall_force[p] + indenter_force[p];
+      Vec3<double> torque = wall_torque[p] + indenter_torque[p];
       // Drag on the translation only, as LAMMPS's fix viscous: a drag on the spin as well keeps
       // the particles from rolling into place and leaves the deposited layer about 6% thicker
       // (measured against the exported LAMMPS deck: 16.4 um against 15.5 um for 200 particles).
-      if (drag > 0.0) force -= (drag * P.mass[p]) * P.predicted_velocity[p];
+      if (drag > 0.0) force -= (drag * mass[p]) * predicted_velocity[p];
       // No branch on the side (i or j), which is as good as random in pair order.
-      for (std::uint32_t e = pairs_.first_entry[p]; e < pairs_.first_entry[p + 1]; ++e) {
-        const std::uint32_t entry = pairs_.entries[e];
-        const PairList::Load& load = pairs_.load[entry >> 1][entry & 1u];
+      for (std::uint32_t e = first_entry[p]; e < first_entry[p + 1]; ++e) {
+        const std::uint32_t entry = entries[e];
+        const PairList::Load& load = loads[entry >> 1][entry & 1u];
         force += load.force;
         torque += load.torque;
       }
-      P.force[p] = force;
-      P.torque[p] = torque;
+      total_force[p] = force;
+      total_torque[p] = torque;
     }
   }
   forces_ready_ = true;
@@ -482,34 +521,49 @@ void Bed::step() {
   // The drift also packs the pair loop's record of each particle and finds the largest move since
   // the pair list was built (one pass over the particles instead of three).
   const bool list_built = built_at_.size() == n;
+  const double dt = dt_;
   double largest_move_squared = 0.0;
   hot_.resize(n);
+  // Local pointers, as in the pair loop (compute_forces).
+  const double* const inverse_mass = P.inverse_mass.data();
+  const double* const inverse_inertia = P.inverse_inertia.data();
+  const double* const radius = P.radius.data();
+  const double* const mass = P.mass.data();
+  const Vec3<double>* const force = P.force.data();
+  const Vec3<double>* const torque = P.torque.data();
+  const Vec3<double>* const built_at = built_at_.data();
+  Vec3<double>* const position = P.position.data();
+  Vec3<double>* const velocity = P.velocity.data();
+  Vec3<double>* const spin = P.spin.data();
+  Vec3<double>* const predicted_velocity = P.predicted_velocity.data();
+  Vec3<double>* const predicted_spin = P.predicted_spin.data();
+  HotBody* const hot = hot_.data();
 #pragma omp parallel for schedule(static) num_threads(threads_) \
     reduction(max : largest_move_squared)
   for (std::size_t p = 0; p < n; ++p) {
-    const Vec3<double> dv = (half * P.inverse_mass[p]) * P.force[p];
-    const Vec3<double> dw = (half * P.inverse_inertia[p]) * P.torque[p];
-    P.velocity[p] += dv;
-    P.spin[p] += dw;
-    P.position[p] += dt_ * P.velocity[p];
-    P.predicted_velocity[p] = P.velocity[p] + dv;
-    P.predicted_spin[p] = P.spin[p] + dw;
-    pack_hot(p);
-    if (list_built)
-      largest_move_squared =
-          std::max(largest_move_squared, (P.position[p] - built_at_[p]).squaredNorm());
+    const Vec3<double> dv = (half * inverse_mass[p]) * force[p];
+    const Vec3<double> dw = (half * inverse_inertia[p]) * torque[p];
+    const Vec3<double> v = velocity[p] + dv, w = spin[p] + dw;
+    const Vec3<double> x = position[p] + dt * v;
+    velocity[p] = v;
+    spin[p] = w;
+    position[p] = x;
+    predicted_velocity[p] = v + dv;
+    predicted_spin[p] = w + dw;
+    hot[p] = {x, v + dv, w + dw, v, w, radius[p], mass[p]};  // as pack_hot
+    if (list_built) largest_move_squared = std::max(largest_move_squared, (x - built_at[p]).squaredNorm());
   }
-  indenter_centre_ += dt_ * indenter_velocity_;
-  time_ += dt_;
+  indenter_centre_ += dt * indenter_velocity_;
+  time_ += dt;
   ++steps_;
   // Verlet list: valid while no particle moved more than half the skin (as pairs_valid()).
-  compute_forces(dt_, list_built && largest_move_squared <= 0.25 * skin_ * skin_, true);
+  compute_forces(dt, list_built && largest_move_squared <= 0.25 * skin_ * skin_, true);
   bool finite = true;
 #pragma omp parallel for schedule(static) num_threads(threads_) reduction(&& : finite)
   for (std::size_t p = 0; p < n; ++p) {
-    P.velocity[p] += (half * P.inverse_mass[p]) * P.force[p];
-    P.spin[p] += (half * P.inverse_inertia[p]) * P.torque[p];
-    finite = finite && std::isfinite(P.velocity[p].squaredNorm());
+    velocity[p] += (half * inverse_mass[p]) * force[p];
+    spin[p] += (half * inverse_inertia[p]) * torque[p];
+    finite = finite && std::isfinite(velocity[p].squaredNorm());
   }
   if (!finite)
     throw Error("bed became unstable at t = " + std::to_string(time_) +
@@ -584,8 +638,7 @@ ContactGeometry<double> Bed::pair_geometry(std::size_t k) const {
 
 ContactGeometry<double> Bed::wall_geometry(std::size_t p) const {
   const auto& P = particles_;
-  return sphere_wall_geometry(P.position[p], P.radius[p], P.mass[p], Vec3<double>::Zero().eval(),
-                              Vec3<double>::UnitZ().eval());
+  return base_wall_geometry(P.position[p], P.radius[p], P.mass[p]);
 }
 
 double Bed::largest_overlap_ratio() const {

@@ -396,12 +396,13 @@ void Bed::compute_forces(double history_dt, bool pairs_up_to_date, bool hot_pack
       ContactState<double>* const states = pairs_.state.data();
       std::array<PairList::Load, 2>* const loads = pairs_.load.data();
       std::uint8_t* const engaged = pairs_.engaged.data();
+      const double range = pair_range, dt = history_dt, kelvin = temperature;
 #pragma omp for schedule(dynamic, 256) nowait
       for (std::size_t k = 0; k < pair_count; ++k) {
         const HotBody& a = hot[first[k]];
         const HotBody& b = hot[second[k]];
         const Vec3<double> image = b.position + offset[k];
-        const double reach = a.radius + b.radius + pair_range;
+        const double reach = a.radius + b.radius + range;
         // A pair that is not engaged keeps the zero forces of its last evaluation (or rebuild).
         if (!engaged[k] && (a.position - image).squaredNorm() >= reach * reach) continue;
         ContactState<double>& state = states[k];
@@ -411,7 +412,7 @@ void Bed::compute_forces(double history_dt, bool pairs_up_to_date, bool hot_pack
         const auto kinematics = pair_evaluate.kinematics(g, a.predicted_velocity, a.predicted_spin,
                                                          b.predicted_velocity, b.predicted_spin);
         const auto moved = pair_evaluate.kinematics(g, a.velocity, a.spin, b.velocity, b.spin);
-        const auto f = pair_evaluate(g, kinematics, state, history_dt, temperature, &moved);
+        const auto f = pair_evaluate(g, kinematics, state, dt, kelvin, &moved);
         auto& load = loads[k];
         load[0].force = f.force_on_i;
         load[0].torque = f.torque_on_i;
@@ -434,16 +435,17 @@ void Bed::compute_forces(double history_dt, bool pairs_up_to_date, bool hot_pack
       const bool base_wall = base_wall_, indenter = indenter_;
       const double indenter_radius = indenter_radius_;
       const Vec3<double> indenter_centre = indenter_centre_, indenter_velocity = indenter_velocity_;
+      const double range = wall_range, dt = history_dt, kelvin = temperature;
 #pragma omp for schedule(static)
       for (std::size_t p = 0; p < n; ++p) {
         const HotBody& body = hot[p];
         auto& state = wall_states[p];
-        if (base_wall && (state.in_contact || body.radius - body.position.z() > -wall_range)) {
+        if (base_wall && (state.in_contact || body.radius - body.position.z() > -range)) {
           const auto g = base_wall_geometry(body.position, body.radius, body.mass);
           const auto kinematics = wall_evaluate.kinematics(g, body.predicted_velocity,
                                                            body.predicted_spin, zero, zero);
           const auto moved = wall_evaluate.kinematics(g, body.velocity, body.spin, zero, zero);
-          const auto f = wall_evaluate(g, kinematics, state, history_dt, temperature, &moved);
+          const auto f = wall_evaluate(g, kinematics, state, dt, kelvin, &moved);
           wall_force[p] = f.force_on_i;
           wall_torque[p] = f.torque_on_i;
         } else {
@@ -453,7 +455,7 @@ void Bed::compute_forces(double history_dt, bool pairs_up_to_date, bool hot_pack
         indenter_force[p] = indenter_torque[p] = zero;
         if (!indenter) continue;
         const Vec3<double> image = body.position + periodic_offset(indenter_centre, body.position);
-        const double reach = body.radius + indenter_radius + wall_range;
+        const double reach = body.radius + indenter_radius + range;
         if (!touch.in_contact && (image - indenter_centre).squaredNorm() >= reach * reach) continue;
         // The indenter is the parameter file's counterpart surface: the particle-wall model.
         auto g = sphere_sphere_geometry(image, body.radius, body.mass, indenter_centre,
@@ -463,7 +465,7 @@ void Bed::compute_forces(double history_dt, bool pairs_up_to_date, bool hot_pack
                                                          body.predicted_spin, indenter_velocity, zero);
         const auto moved =
             wall_evaluate.kinematics(g, body.velocity, body.spin, indenter_velocity, zero);
-        const auto f = wall_evaluate(g, kinematics, touch, history_dt, temperature, &moved);
+        const auto f = wall_evaluate(g, kinematics, touch, dt, kelvin, &moved);
         indenter_force[p] = f.force_on_i;
         indenter_torque[p] = f.torque_on_i;
       }

@@ -197,8 +197,13 @@ Vec3<double> Bed::periodic_offset(const Vec3<double>& from, const Vec3<double>& 
 // three cache lines instead of one per array.
 CONTACTCAL_INLINE void Bed::pack_hot(std::size_t p) {
   const auto& P = particles_;
-  hot_[p] = {P.position[p], P.predicted_velocity[p], P.predicted_spin[p], P.velocity[p],
-             P.spin[p],     P.radius[p],             P.mass[p]};
+  hot_[p] = {.position = P.position[p],
+             .predicted_velocity = P.predicted_velocity[p],
+             .predicted_spin = P.predicted_spin[p],
+             .velocity = P.velocity[p],
+             .spin = P.spin[p],
+             .radius = P.radius[p],
+             .mass = P.mass[p]};
 }
 
 bool Bed::pairs_valid() const {
@@ -552,8 +557,16 @@ void Bed::step() {
     position[p] = x;
     predicted_velocity[p] = v + dv;
     predicted_spin[p] = w + dw;
-    hot[p] = {x, v + dv, w + dw, v, w, radius[p], mass[p]};  // as pack_hot
-    if (list_built) largest_move_squared = std::max(largest_move_squared, (x - built_at[p]).squaredNorm());
+    // pack_hot, from the values at hand
+    hot[p] = {.position = x,
+              .predicted_velocity = v + dv,
+              .predicted_spin = w + dw,
+              .velocity = v,
+              .spin = w,
+              .radius = radius[p],
+              .mass = mass[p]};
+    if (list_built)
+      largest_move_squared = std::max(largest_move_squared, (x - built_at[p]).squaredNorm());
   }
   indenter_centre_ += dt * indenter_velocity_;
   time_ += dt;

@@ -1,13 +1,14 @@
 include(GoogleTest)
 
-# contactcal_test(name [COST seconds]): COST, the longest of its tests, makes ctest start the long
-# ones first (a fresh clone has no timing data, and a long test started last runs alone).
+# contactcal_test(name [extra sources...] [COST seconds]): COST, the longest of its tests, makes
+# ctest start the long ones first (a fresh clone has no timing data, and a long test started last
+# runs alone).
 function(contactcal_test name)
   cmake_parse_arguments(PARSE_ARGV 1 ARG "" "COST" "")
   if(NOT ARG_COST)
     set(ARG_COST 0)
   endif()
-  add_executable(${name} ${name}.cpp)
+  add_executable(${name} ${name}.cpp ${ARG_UNPARSED_ARGUMENTS})
   target_link_libraries(${name} PRIVATE contactcal_experiments contactcal_data contactcal_fit contactcal_dem
                         GTest::gtest_main)
   target_compile_definitions(${name} PRIVATE

@@ -92,7 +92,6 @@ inline std::string join(std::span<const std::string_view> items) {
 
 }  // namespace detail
 
-
 // Sets every parameter of `model` to its default (NaN for required ones).
 template <class Model>
 void set_defaults(Model& model) {

@@ -18,6 +18,25 @@ if(CONTACTCAL_WERROR)
   add_compile_options(-Werror)
 endif()
 
+# The test suite under AddressSanitizer + UndefinedBehaviorSanitizer (scripts/sanitize.sh, run by
+# .ci/run). -g1 (line tables) is all a sanitizer report needs, and a quarter less compile time
+# than -g; no benchmarks (timing instrumented code measures the instrumentation).
+# UBSan's null, alignment, object-size, pointer-overflow and vptr checks are left out: they guard
+# every reference to an Eigen vector, made bed.cpp take 2.5x as long to compile and the bed run 3x
+# slower. What stays uncaught is small: a null access still faults and ASan reports where, an
+# access past an object is an ASan overflow, x86 tolerates misalignment (Eigen's fixed 3-vectors
+# need none), and no polymorphic class is in a hot loop.
+option(CONTACTCAL_SANITIZE "Build for the sanitizer test run (ASan + UBSan)" OFF)
+if(CONTACTCAL_SANITIZE)
+  set(CONTACTCAL_SANITIZERS -fsanitize=address,undefined -fno-sanitize-recover=undefined
+      -fno-sanitize=null,alignment,object-size,pointer-overflow,vptr)
+  add_compile_options(${CONTACTCAL_SANITIZERS} -fno-omit-frame-pointer -g1)
+  add_link_options(${CONTACTCAL_SANITIZERS})
+  # Eigen must allocate as the non-sanitized Ceres library does (glibc malloc is 16-byte
+  # aligned); otherwise Eigen objects made by libceres and freed in our code look like overflows.
+  add_compile_definitions(EIGEN_MALLOC_ALREADY_ALIGNED=1)
+endif()
+
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)
 find_package(Ceres REQUIRED)
 find_package(GSL REQUIRED)
@@ -46,4 +65,6 @@ add_subdirectory(tools)
 
 enable_testing()
 add_subdirectory(tests)
-add_subdirectory(bench)
+if(NOT CONTACTCAL_SANITIZE)
+  add_subdirectory(bench)
+endif()

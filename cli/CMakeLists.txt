@@ -10,4 +10,4 @@ target_precompile_headers(calibrate PRIVATE <CLI/CLI.hpp> <nlohmann/json.hpp> <f
                           <contactcal/contact/contact_model.h> <contactcal/data/parameter_file.h>)
 # The command files are glue around the libraries (no hot loop is compiled here): -O1 halves
 # the time GCC spends optimising CLI11's inline code in each of them (25 s -> 15 s a file).
-target_compile_options(calibrate PRIVATE $<$<CONFIG:Release>:-O1>)
+target_compile_options(calibrate PRIVATE $<$<CONFIG:Release,RelWithDebInfo>:-O1>)

@@ -17,7 +17,7 @@ function(contactcal_test name)
   gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES COST ${ARG_COST})
   # The physics under test runs in the libraries, built -O3 as users build them; the test files
   # are assertions around them, and -O1 takes a third off their compile time.
-  target_compile_options(${name} PRIVATE $<$<CONFIG:Release>:-O1>)
+  target_compile_options(${name} PRIVATE $<$<CONFIG:Release,RelWithDebInfo>:-O1>)
   # One precompiled header for all tests (they share flags): parsing gtest, Eigen and the contact
   # headers was 55-70% of each test file's compile time.
   if(NOT CONTACTCAL_TEST_PCH)

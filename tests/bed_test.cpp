@@ -271,13 +271,16 @@ TEST(Bed, LaterallyFreeBedSintersAsTheSingleContactProtocol) {
   BedRunOptions options;
   options.output = dir;
   options.write_vtk = false;
+  BedConfig config = small_bed(200);
+  config.sinter_time = 4.0;
+  config.output_interval = 0.5;
+  BedRun deposited(p, config, {Stage::deposit});
+  ASSERT_EQ(run_bed(deposited, options), BedRunStatus::finished);
   double fixed_stress = 0.0, free_stress = 0.0;
   for (const double relaxation : {0.0, 1e-4}) {
-    BedConfig config = small_bed(200);
-    config.sinter_time = 4.0;
-    config.output_interval = 0.5;
-    config.lateral_relaxation = relaxation;
-    BedRun run(p, config, {Stage::deposit, Stage::sinter});
+    BedRun run = deposited;  // the same packing in both boxes
+    run.bed.set_lateral_relaxation(relaxation);
+    run.stages.push_back(Stage::sinter);
     ASSERT_EQ(run_bed(run, options), BedRunStatus::finished);
     const auto& stage = run.timeseries.column("stage").values;
     const auto& stage_time = run.timeseries.column("stage_time").values;
@@ -478,6 +481,18 @@ TEST(Bed, NeckCurveChangesByUnderTwoPercentWithTheMassScale) {
   std::cout << "mean neck radius after 2 s: " << necks[0] << " m (mass x 1e11), " << necks[1]
             << " m (x 4e11)\n";
   std::filesystem::remove_all(options.output);
+}
+
+TEST(Bed, LateralRelaxationRefusesANegativeTime) {
+  Bed bed(bed_contact(), small_bed(2));
+  try {
+    bed.set_lateral_relaxation(-1e-4);
+    FAIL() << "no error";
+  } catch (const InputError& e) {
+    EXPECT_STREQ(e.what(), "bed.lateral_relaxation: expected a time >= 0 s, found -0.0001 s");
+  }
+  bed.set_lateral_relaxation(2e-4);
+  EXPECT_EQ(bed.config().lateral_relaxation, 2e-4);
 }
 
 TEST(Bed, StageListsAreParsed) {

@@ -19,6 +19,20 @@ constexpr std::size_t kReferenceParticles = 2178;  // the chapter's bed
 
 double sphere_volume(double r) { return 4.0 / 3.0 * std::numbers::pi * r * r * r; }
 
+// Calls f(law) for the force loops: with the law compiled for its sub-models
+// (ContactModel::with_fixed_slots), except in sanitizer builds (scripts/sanitize.sh), which take
+// the run-time slots: the same evaluate_contact body, without the 16 compiled forms that made
+// this file take GCC 6.5 minutes under ASan. tests/contact_model_test checks that the compiled
+// forms give the run-time slots' result to the bit.
+template <class F>
+void with_loop_law(const ContactModel<double>& law, F&& f) {
+#if defined(__SANITIZE_ADDRESS__)
+  law.with_run_time_slots(std::forward<F>(f));
+#else
+  law.with_fixed_slots(std::forward<F>(f));
+#endif
+}
+
 // The base wall: the plane z = 0 with outward normal +z.
 ContactGeometry<double> base_wall_geometry(const Vec3<double>& centre, double radius, double mass) {
   return sphere_wall_geometry(centre, radius, mass, Vec3<double>::Zero().eval(),
@@ -78,6 +92,13 @@ Bed::Bed(const ParameterSet& parameters, const BedConfig& config)
   cutoff_margin_ = std::max(pair_model_.interaction_range(), 0.0);
   skin_ = 0.1 * config_.min_radius;
   set_physics(StagePhysics{});
+}
+
+void Bed::set_lateral_relaxation(double seconds) {
+  if (!(seconds >= 0.0))
+    throw InputError("bed.lateral_relaxation: expected a time >= 0 s, found " +
+                     detail::format_number(seconds) + " s");
+  config_.lateral_relaxation = seconds;
 }
 
 void Bed::set_physics(const StagePhysics& physics) {
@@ -390,7 +411,7 @@ void Bed::compute_forces(double history_dt, bool pairs_up_to_date, bool hot_pack
     // heuristics, GCC calls Eigen's small functions out of line part-way through the loop.
     // No barrier after it: the wall loop touches none of its data, and a thread done with its
     // pairs starts on its particles' walls (the gather's barrier waits for both).
-    pair_law_.with_fixed_slots([&](const auto& pair_evaluate) CONTACTCAL_FLATTEN {
+    with_loop_law(pair_law_, [&](const auto& pair_evaluate) CONTACTCAL_FLATTEN {
       // The arrays as local pointers, kept in registers: read through the vectors, their data
       // pointers would be loaded again after every store of an Eigen packet or a byte (types that
       // may alias anything).
@@ -428,7 +449,7 @@ void Bed::compute_forces(double history_dt, bool pairs_up_to_date, bool hot_pack
     });
 
     // Base wall z = 0 and the indenter: one history per particle.
-    wall_law_.with_fixed_slots([&](const auto& wall_evaluate) CONTACTCAL_FLATTEN {
+    with_loop_law(wall_law_, [&](const auto& wall_evaluate) CONTACTCAL_FLATTEN {
       // The packed records and local pointers, as in the pair loop.
       const HotBody* const hot = hot_.data();
       ContactState<double>* const wall_states = wall_.state.data();

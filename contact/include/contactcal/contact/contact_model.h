@@ -98,6 +98,9 @@ struct ContactModel {
   void with_fixed_slots(F&& f) const;
   // Whether with_fixed_slots compiles this model's law (else it passes the run-time slots).
   bool has_compiled_form() const;
+  // Calls f(law) once with the run-time slots, whatever they hold: one instantiation of f.
+  template <class F>
+  void with_run_time_slots(F&& f) const;
 
   template <class U>
   ContactModel<U> cast() const;
@@ -334,7 +337,7 @@ void ContactModel<T>::with_fixed_slots(F&& f) const {
   };
   if (!has_compiled_form()) {
     // Any other combination: the run-time slots, as evaluate().
-    f(law_of(normal, adhesion, sliding, rolling, torsion, sinter));
+    with_run_time_slots(std::forward<F>(f));
     return;
   }
   const bool torques_off = rolling.index() == 0 && torsion.index() == 0;
@@ -351,6 +354,14 @@ void ContactModel<T>::with_fixed_slots(F&& f) const {
       });
     });
   });
+}
+
+template <class T>
+template <class F>
+void ContactModel<T>::with_run_time_slots(F&& f) const {
+  f(FixedSlotLaw<T, NormalSlot<T>, AdhesionSlot<T>, SlidingSlot<T>, RollingSlot<T>,
+                 TorsionSlot<T>, SinterSlot<T>>{normal, adhesion, sliding, rolling, torsion,
+                                                  sinter});
 }
 
 template <class T>

@@ -266,6 +266,9 @@ class Bed {
   const PairList& pairs() const { return pairs_; }
   const ParameterSet& parameters() const { return parameters_; }
   const BedConfig& config() const { return config_; }
+  // The setting the sinter and cool stages read for the box (BedConfig::lateral_relaxation):
+  // one deposited bed can then be sintered both in a fixed box and in one that follows it [s].
+  void set_lateral_relaxation(double seconds);
   std::size_t rebuilds() const { return rebuilds_; }
   std::size_t steps() const { return steps_; }
   int threads() const { return threads_; }

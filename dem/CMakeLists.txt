@@ -5,7 +5,8 @@ target_include_directories(contactcal_dem PUBLIC include)
 target_link_libraries(contactcal_dem PUBLIC contactcal_contact contactcal_data OpenMP::OpenMP_CXX)
 if(CONTACTCAL_SANITIZE)
   # ASan poisons and unpoisons every Eigen temporary of the force loops as it leaves scope: the
-  # bed ran 5.6x slower with that check (0.08 against 0.47 M particle-steps/s), and the sanitizer
-  # run's bed tests could not fit CI. The laws keep the check in their own tests and protocols.
+  # bed ran 4x slower with that check (bed_bench --only linear:1:1: 0.17 against 0.66 M
+  # particle-steps/s; 3.0 M uninstrumented), too slow for the sanitizer run's bed tests to fit CI.
+  # The laws keep the check in their own tests, the two-body integrator's and the fits'.
   target_compile_options(contactcal_dem PRIVATE -fno-sanitize-address-use-after-scope)
 endif()

@@ -35,6 +35,7 @@ if(CONTACTCAL_SANITIZE)
   # Eigen must allocate as the non-sanitized Ceres library does (glibc malloc is 16-byte
   # aligned); otherwise Eigen objects made by libceres and freed in our code look like overflows.
   add_compile_definitions(EIGEN_MALLOC_ALREADY_ALIGNED=1)
+  add_compile_definitions(CONTACTCAL_SANITIZED=1)  # contact/include/contactcal/contact/scalar.h
 endif()
 
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)

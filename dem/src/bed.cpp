@@ -26,7 +26,7 @@ double sphere_volume(double r) { return 4.0 / 3.0 * std::numbers::pi * r * r * r
 // forms give the run-time slots' result to the bit.
 template <class F>
 void with_loop_law(const ContactModel<double>& law, F&& f) {
-#if defined(__SANITIZE_ADDRESS__)
+#if defined(CONTACTCAL_SANITIZER_BUILD)
   law.with_run_time_slots(std::forward<F>(f));
 #else
   law.with_fixed_slots(std::forward<F>(f));

@@ -10,12 +10,18 @@
 #include <Eigen/Geometry>
 #include <cmath>
 
+// Sanitizer builds (CMake's CONTACTCAL_SANITIZE defines CONTACTCAL_SANITIZED; any ASan build
+// counts too) are for finding faults, not speed; dem/src/bed.cpp keys on this as well.
+#if defined(CONTACTCAL_SANITIZED) || defined(__SANITIZE_ADDRESS__)
+#define CONTACTCAL_SANITIZER_BUILD 1
+#endif
+
 // Small kernels of the hot contact loop that GCC would otherwise leave out of line. Flattening is
-// left out of sanitizer builds (scripts/sanitize.sh), which are for finding faults, not speed: the
-// bed's flattened force loops alone took GCC 12 over 15 minutes to compile under ASan.
+// left out of sanitizer builds: the bed's flattened force loops alone took GCC 12 over 15 minutes
+// to compile under ASan (and a UBSan-only build, which GCC does not announce, 471 s for bed.cpp).
 #if defined(__GNUC__)
 #define CONTACTCAL_INLINE inline __attribute__((always_inline))
-#if defined(__SANITIZE_ADDRESS__)
+#if defined(CONTACTCAL_SANITIZER_BUILD)
 #define CONTACTCAL_FLATTEN
 #else
 #define CONTACTCAL_FLATTEN __attribute__((flatten))

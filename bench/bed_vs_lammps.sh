@@ -2,9 +2,25 @@
 # The bed benchmark, side by side with Debian's LAMMPS on the same settled bed and physics
 # (linear spring-dashpot normal, linear tangential history with Coulomb yield, gravity, base wall).
 # Deposits the chapter's 2178-particle bed and an 8x one once (cached in build/bench/bed/), runs
-# bed_bench, then LAMMPS on one core, and prints the ratio. Usage: bench/bed_vs_lammps.sh [--quick]
+# bed_bench's table, then ROUNDS rounds (default 5) of LAMMPS on one core and contactcal's linear
+# 1-thread case back to back, alternating which runs first, and prints each round's ratio and the
+# median. On a shared VM the rate of either code drifts by +-30% over minutes; the two runs of a
+# round see the same machine, so the median of the per-round ratios is the figure to quote.
+# Usage: bench/bed_vs_lammps.sh [--quick] [--rounds ROUNDS]
 set -euo pipefail
 cd "$(dirname "$0")/.."
+rounds=5
+args=()
+while [ $# -gt 0 ]; do
+  case "$1" in
+    --rounds)
+      [ $# -ge 2 ] && [[ "$2" =~ ^[1-9][0-9]*$ ]] || {
+        echo "bed_vs_lammps.sh: --rounds expects a whole number >= 1, found '${2-}'" >&2; exit 2; }
+      rounds=$2; shift 2 ;;
+    --quick) args+=("$1"); shift ;;
+    *) echo "bed_vs_lammps.sh: unknown option '$1' (expected --quick or --rounds N)" >&2; exit 2 ;;
+  esac
+done
 out=build/bench/bed
 mkdir -p "$out"
 law=(--set normal.model=linear --set normal.stiffness=307.2 --set normal.damping=0.2057
@@ -22,15 +38,28 @@ if [ ! -f "$out/settled_8x.bin" ]; then
     --set bed.vtk_interval=0 >&2
   cp "$(ls "$out"/deposit_8x/restart_*.bin | tail -1)" "$out/settled_8x.bin"
 fi
-build/bench/bed_bench "$out/settled.bin" --settled-8x "$out/settled_8x.bin" --lammps "$out/lammps" "$@" | tee "$out/contactcal.txt"
-ours=$(awk '/contactcal_linear_1thread_particle_steps_per_second/ {print $2}' "$out/contactcal.txt")
+build/bench/bed_bench "$out/settled.bin" --settled-8x "$out/settled_8x.bin" --lammps "$out/lammps" ${args[@]+"${args[@]}"} | tee "$out/contactcal.txt"
 if ! command -v lmp >/dev/null; then echo "lmp (Debian package lammps) not found: no comparison" >&2; exit 0; fi
-(cd "$out/lammps" && OMP_NUM_THREADS=1 lmp -in bed.in -log log.lammps -screen none)
-# "Loop time of T on 1 procs for N steps with M atoms" (the last run is the timed one)
-read -r seconds steps atoms < <(awk '/^Loop time of/ {t=$4; n=$9; m=$12} END {print t, n, m}' "$out/lammps/log.lammps")
-theirs=$(awk -v t="$seconds" -v n="$steps" -v m="$atoms" 'BEGIN {print n * m / t}')
+lammps_rate() {  # particle-steps/s of the timed run of the deck ("Loop time of T on 1 procs for N steps with M atoms")
+  (cd "$out/lammps" && OMP_NUM_THREADS=1 lmp -in bed.in -log log.lammps -screen none)
+  awk '/^Loop time of/ {t=$4; n=$9; m=$12} END {print n * m / t}' "$out/lammps/log.lammps"
+}
+ours_rate() {
+  build/bench/bed_bench "$out/settled.bin" --only linear:1:1 ${args[@]+"${args[@]}"} |
+    awk '/contactcal_linear_1thread_particle_steps_per_second/ {print $2}'
+}
+echo "LAMMPS (gran/hooke/history, 1 core) against contactcal's bed (linear law, 1 thread), $rounds rounds:"
+ratios=()
+for round in $(seq "$rounds"); do
+  if [ $((round % 2)) -eq 1 ]; then theirs=$(lammps_rate); ours=$(ours_rate)
+  else ours=$(ours_rate); theirs=$(lammps_rate); fi
+  ratio=$(awk -v a="$ours" -v b="$theirs" 'BEGIN {printf "%.3f", a / b}')
+  ratios+=("$ratio")
+  awk -v r="$round" -v a="$ours" -v b="$theirs" -v q="$ratio" 'BEGIN {
+    printf "  round %d: LAMMPS %.2f M particle-steps/s, contactcal %.2f M, ratio %s\n", r, b / 1e6, a / 1e6, q }'
+done
 neighbours=$(awk '/^Ave neighs\/atom/ {v=$4} END {print v}' "$out/lammps/log.lammps")
-awk -v a="$ours" -v b="$theirs" -v nb="$neighbours" 'BEGIN {
-  printf "LAMMPS (gran/hooke/history, 1 core): %.2f M particle-steps/s (%.1f neighbours/atom)\n", b / 1e6, nb
-  printf "contactcal bed (linear, 1 thread):    %.2f M particle-steps/s\n", a / 1e6
-  printf "ratio contactcal / LAMMPS: %.2f\n", a / b }'
+printf '%s\n' "${ratios[@]}" | sort -g | awk -v nb="$neighbours" '{r[NR] = $1} END {
+  median = NR % 2 ? r[(NR + 1) / 2] : 0.5 * (r[NR / 2] + r[NR / 2 + 1])
+  printf "LAMMPS half list: %.1f neighbours/atom\n", nb
+  printf "ratio contactcal / LAMMPS: median %.2f over %d rounds (lowest %.2f, highest %.2f)\n", median, NR, r[1], r[NR] }'

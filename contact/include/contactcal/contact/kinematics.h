@@ -48,15 +48,11 @@ CONTACTCAL_INLINE ContactKinematics<T> contact_kinematics(const ContactGeometry<
 template <class T>
 CONTACTCAL_INLINE Vec3<T> rotate_into_tangent_plane(const Vec3<T>& spring, const Vec3<T>& normal) {
   using std::sqrt;
-  // The reciprocal needs only the stored spring, not the new normal: taken first, it is done by
-  // the time the normal is known, and q costs a product on the force's dependency chain, not a
-  // division (1/0 for a zero spring is never used: `along` is 0 then).
-  const T length_squared = spring.squaredNorm();
-  const T inverse_length_squared = 1.0 / length_squared;
   const T along = spring.dot(normal);
   if (!(value_of(along) != 0.0)) return spring;  // already tangential (or zero)
+  const T length_squared = spring.squaredNorm();
   const Vec3<T> projected = spring - along * normal;
-  const T q = along * along * inverse_length_squared;
+  const T q = along * along / length_squared;
   if (value_of(q) < 1e-6) return projected * (1.0 + q * (0.5 + 0.375 * q));
   const T projected_squared = projected.squaredNorm();
   // A spring (nearly) along the normal has no tangential part left to rotate.
@@ -65,16 +61,15 @@ CONTACTCAL_INLINE Vec3<T> rotate_into_tangent_plane(const Vec3<T>& spring, const
 }
 
 // Keeps a torsion spring parallel to the current normal, with its signed length unchanged. Its
-// length |s| = |s.n| / sqrt(1 - q), q = |s - (s.n) n|^2 / |s|^2, by the series 1 + q/2 + 3q^2/8
-// for q < 1e-6 (as above, and with the reciprocal of |s|^2 taken first for the same reason).
+// length |s| = |s.n| sqrt(1 + p), p = |s - (s.n) n|^2 / (s.n)^2, by the series 1 + p/2 - p^2/8 for
+// p < 1e-6 (as above).
 template <class T>
 CONTACTCAL_INLINE Vec3<T> rotate_onto_normal(const Vec3<T>& spring, const Vec3<T>& normal) {
-  const T length_squared = spring.squaredNorm();
-  const T inverse_length_squared = 1.0 / length_squared;
   const T along = spring.dot(normal);
+  const T length_squared = spring.squaredNorm();
   if (value_of(along) != 0.0) {
-    const T q = (length_squared - along * along) * inverse_length_squared;
-    if (value_of(q) < 1e-6) return (along * (1.0 + q * (0.5 + 0.375 * q))) * normal;
+    const T p = (length_squared - along * along) / (along * along);
+    if (value_of(p) < 1e-6) return (along * (1.0 + p * (0.5 - 0.125 * p))) * normal;
   }
   const T signed_length = along < 0.0 ? -safe_norm(spring) : safe_norm(spring);
   return signed_length * normal;

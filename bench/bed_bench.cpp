@@ -128,7 +128,9 @@ void write_lammps(const Bed& bed, const ParameterSet& law, const std::filesystem
        << "fix integrate all nve/sphere\nfix weight all gravity " << c.deposit_acceleration
        << " vector 0 0 -1\n"
        << "fix base all wall/gran hooke/history " << coefficients.str() << " zplane 0.0 NULL\n"
-       << "timestep " << bed.time_step() << "\nthermo 1000\nrun 20\nrun " << steps << "\n";
+       << "timestep " << bed.time_step() << "\nthermo 1000\nrun 20\n";
+  // Three timed runs, as measure() times contactcal's: bed_vs_lammps.sh takes the best of each.
+  for (int repeat = 0; repeat < 3; ++repeat) deck << "run " << steps << "\n";
 }
 
 }  // namespace

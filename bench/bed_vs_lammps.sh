@@ -3,9 +3,10 @@
 # (linear spring-dashpot normal, linear tangential history with Coulomb yield, gravity, base wall).
 # Deposits the chapter's 2178-particle bed and an 8x one once (cached in build/bench/bed/), runs
 # bed_bench's table, then ROUNDS rounds (default 5) of LAMMPS on one core and contactcal's linear
-# 1-thread case back to back, alternating which runs first, and prints each round's ratio and the
-# median. On a shared VM the rate of either code drifts by +-30% over minutes; the two runs of a
-# round see the same machine, so the median of the per-round ratios is the figure to quote.
+# 1-thread case back to back, alternating which runs first; each code times three runs of the
+# same length after the same 20-step start and reports its fastest. Prints each round's ratio and
+# the median. On a shared VM the rate of either code drifts by +-30% over minutes; the two runs of
+# a round see the same machine, so the median of the per-round ratios is the figure to quote.
 # Usage: bench/bed_vs_lammps.sh [--quick] [--rounds ROUNDS]
 set -euo pipefail
 cd "$(dirname "$0")/.."
@@ -40,9 +41,13 @@ if [ ! -f "$out/settled_8x.bin" ]; then
 fi
 build/bench/bed_bench "$out/settled.bin" --settled-8x "$out/settled_8x.bin" --lammps "$out/lammps" ${args[@]+"${args[@]}"} | tee "$out/contactcal.txt"
 if ! command -v lmp >/dev/null; then echo "lmp (Debian package lammps) not found: no comparison" >&2; exit 0; fi
-lammps_rate() {  # particle-steps/s of the timed run of the deck ("Loop time of T on 1 procs for N steps with M atoms")
+# particle-steps/s of the fastest of the deck's three timed runs, as bed_bench reports the fastest
+# of its three ("Loop time of T on 1 procs for N steps with M atoms"; the first, 20-step run only
+# builds the neighbour list and is left out)
+lammps_rate() {
   (cd "$out/lammps" && OMP_NUM_THREADS=1 lmp -in bed.in -log log.lammps -screen none)
-  awk '/^Loop time of/ {t=$4; n=$9; m=$12} END {print n * m / t}' "$out/lammps/log.lammps"
+  awk '/^Loop time of/ { if (++k > 1 && (best == "" || $9 * $12 / $4 > best)) best = $9 * $12 / $4 }
+       END { print best }' "$out/lammps/log.lammps"
 }
 ours_rate() {
   build/bench/bed_bench "$out/settled.bin" --only linear:1:1 ${args[@]+"${args[@]}"} |

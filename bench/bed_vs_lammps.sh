@@ -58,6 +58,11 @@ ratios=()
 for round in $(seq "$rounds"); do
   if [ $((round % 2)) -eq 1 ]; then theirs=$(lammps_rate); ours=$(ours_rate)
   else ours=$(ours_rate); theirs=$(lammps_rate); fi
+  if [ -z "$theirs" ] || [ -z "$ours" ]; then
+    echo "bed_vs_lammps.sh: round $round gave no rate (LAMMPS: '$theirs', contactcal: '$ours');" \
+      "see $out/lammps/log.lammps" >&2
+    exit 1
+  fi
   ratio=$(awk -v a="$ours" -v b="$theirs" 'BEGIN {printf "%.3f", a / b}')
   ratios+=("$ratio")
   awk -v r="$round" -v a="$ours" -v b="$theirs" -v q="$ratio" 'BEGIN {

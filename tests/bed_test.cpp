@@ -484,13 +484,19 @@ TEST(Bed, NeckCurveChangesByUnderTwoPercentWithTheMassScale) {
 }
 
 TEST(Bed, LateralRelaxationRefusesANegativeTime) {
+  // The range BedConfig declares for a parameter file: [0, inf).
   Bed bed(bed_contact(), small_bed(2));
-  try {
-    bed.set_lateral_relaxation(-1e-4);
-    FAIL() << "no error";
-  } catch (const InputError& e) {
-    EXPECT_STREQ(e.what(), "bed.lateral_relaxation: expected a time >= 0 s, found -0.0001 s");
+  for (const auto& [seconds, message] :
+       {std::pair{-1e-4, "bed.lateral_relaxation = -0.0001 s is out of range: expected >= 0"},
+        std::pair{kInfinity, "bed.lateral_relaxation = inf s is out of range: expected >= 0"}}) {
+    try {
+      bed.set_lateral_relaxation(seconds);
+      ADD_FAILURE() << "no error for " << seconds << " s";
+    } catch (const InputError& e) {
+      EXPECT_STREQ(e.what(), message);
+    }
   }
+  EXPECT_EQ(bed.config().lateral_relaxation, 0.0) << "a refused value was kept";
   bed.set_lateral_relaxation(2e-4);
   EXPECT_EQ(bed.config().lateral_relaxation, 2e-4);
 }

@@ -95,10 +95,11 @@ Bed::Bed(const ParameterSet& parameters, const BedConfig& config)
 }
 
 void Bed::set_lateral_relaxation(double seconds) {
-  if (!(seconds >= 0.0))
-    throw InputError("bed.lateral_relaxation: expected a time >= 0 s, found " +
-                     detail::format_number(seconds) + " s");
-  config_.lateral_relaxation = seconds;
+  // Checked against BedConfig's declared range, as a parameter file's value is.
+  BedConfig next = config_;
+  next.lateral_relaxation = seconds;
+  validate(next, "bed");
+  config_ = next;
 }
 
 void Bed::set_physics(const StagePhysics& physics) {

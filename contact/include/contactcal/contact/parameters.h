@@ -109,18 +109,21 @@ void set_defaults(Model& model) {
 // `where` names the slot for the message, e.g. "normal".
 template <class Model>
 void validate(const Model& model, std::string_view where) {
+  // "normal.linear.stiffness" names the slot and its model; a settings block whose name is its
+  // model's ("bed") is named once: "bed.sinter_time", the key users write.
+  const std::string prefix = where == Model::model_name
+                                 ? std::string(where) + "."
+                                 : std::string(where) + "." + std::string(Model::model_name) + ".";
   Model::visit(model, [&](const auto& info, const auto& field) {
     using Info = std::decay_t<decltype(info)>;
     if constexpr (std::is_same_v<Info, ParameterInfo>) {
       const double x = value_of(field);
       if (std::isnan(x) && info.derived) return;
       if (std::isnan(x))
-        throw InputError(std::string(where) + "." + std::string(Model::model_name) + "." +
-                         std::string(info.name) + " is required (" + std::string(info.unit) +
+        throw InputError(prefix + std::string(info.name) + " is required (" + std::string(info.unit) +
                          "): " + std::string(info.description));
       if (!info.range.contains(x))
-        throw InputError(std::string(where) + "." + std::string(Model::model_name) + "." +
-                         std::string(info.name) + " = " + detail::format_number(x) +
+        throw InputError(prefix + std::string(info.name) + " = " + detail::format_number(x) +
                          (info.unit == "1" ? "" : " " + std::string(info.unit)) +
                          " is out of range: expected " +
                          info.range.describe());

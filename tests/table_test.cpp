@@ -33,6 +33,38 @@ TEST(Table, ReadsUnitsSigmaColumnsAndMetadataInSi) {
   EXPECT_EQ(t.find("lateral_force_sigma"), nullptr);  // attached, not a column of its own
 }
 
+// The same two rows written the three ways spreadsheets and instruments export tables: each must
+// give the values of the comma-separated original to the ulp (the decimal comma is read as the
+// point it stands for, so the parsed doubles are the same).
+TEST(Table, ReadsSemicolonTabAndQuotedTablesAsTheCommaSeparatedOne) {
+  const Table reference = parse_table(
+      "# rms_roughness[nm]: 0.3\nnormal_load[uN],lateral_force[mN]\n3.5,0.0025\n-1e-1,7\n",
+      "comma.csv");
+  const std::string spellings[] = {
+      // Excel in a decimal-comma locale: semicolons, decimal commas, in the metadata too.
+      "# rms_roughness[nm]: 0,3\nnormal_load[uN];lateral_force[mN]\n3,5;0,0025\n-1e-1;7\n",
+      // An instrument's text export: tabs.
+      "# rms_roughness[nm]: 0.3\nnormal_load[uN]\tlateral_force[mN]\n3.5\t0.0025\n-1e-1\t7\n",
+      // Quoted fields (RFC 4180), with spaces around the quotes and a CRLF line end.
+      "# rms_roughness[nm]: 0.3\r\n\"normal_load[uN]\", \"lateral_force[mN]\"\r\n"
+      "\"3.5\" ,0.0025\r\n-1e-1,\"7\"\r\n",
+  };
+  for (const std::string& text : spellings) {
+    const Table t = parse_table(text, "other.csv");
+    ASSERT_EQ(t.rows(), 2u) << text;
+    EXPECT_EQ(t.metadata_si.at("rms_roughness"), reference.metadata_si.at("rms_roughness")) << text;
+    for (const char* name : {"normal_load", "lateral_force"})
+      for (std::size_t row = 0; row < 2; ++row)
+        EXPECT_EQ(t.require(name, "N").values[row], reference.require(name, "N").values[row])
+            << text << " " << name << " row " << row;
+  }
+  EXPECT_EQ(reference.require("normal_load", "N").values[0], 3.5e-6);
+  // A quoted header may hold the separator and a doubled quote stands for one.
+  const Table odd = parse_table("\"load, as set[uN]\",\"say \"\"hi\"\"[1]\"\n1,2\n", "odd.csv");
+  EXPECT_NE(odd.find("load, as set"), nullptr);
+  EXPECT_NE(odd.find("say \"hi\""), nullptr);
+}
+
 TEST(Table, EveryBadInputGetsOneMessageWithFileLineAndColumn) {
   EXPECT_EQ(error_of(""), "data.csv:1:1: empty file: expected a header NAME[UNIT],...");
   EXPECT_EQ(error_of("normal_load[uN],lateral_force\n1,2\n"),
@@ -52,6 +84,20 @@ TEST(Table, EveryBadInputGetsOneMessageWithFileLineAndColumn) {
   EXPECT_EQ(error_of("normal_load[uN],lateral_force[uN]\n1,2,3\n"),
             "data.csv:2:3: expected 2 values as in the header, found 3");
   EXPECT_EQ(error_of("normal_load[uN],lateral_force[uN]\n"), "data.csv: no data rows below the header");
+  // Separators and quotes: a decimal comma outside a semicolon table is refused with the reason
+  // (in a tab table "1,500" could be a thousands separator; read as 1.5 it would be a wrong number).
+  EXPECT_EQ(error_of("normal_load[uN]\tlateral_force[uN]\n1\t2,5\n"),
+            "data.csv:2:2: lateral_force: expected a finite number, found \"2,5\" (a decimal comma "
+            "is read only in tables separated by semicolons; write a decimal point)");
+  EXPECT_EQ(error_of("normal_load[uN];lateral_force[uN]\n1;1.234,5\n"),
+            "data.csv:2:2: lateral_force: expected a finite number, found \"1.234,5\"");
+  EXPECT_EQ(error_of("normal_load[uN],lateral_force[uN]\n1,\"2\n"),
+            "data.csv:2:2: a quoted field runs to the end of the line: expected a closing \" (a "
+            "field cannot span lines)");
+  EXPECT_EQ(error_of("normal_load[uN],lateral_force[uN]\n1,\"2\"x\n"),
+            "data.csv:2:2: expected a separator after the closing quote, found \"x\"");
+  EXPECT_EQ(error_of("# radius[um]: 1,5x\nnormal_load[uN];lateral_force[uN]\n1;2\n"),
+            "data.csv:1:14: metadata radius: expected a finite number, found \"1,5x\"");
   // Against a fit model: a missing column, a wrong dimension, too few points, a negative load.
   EXPECT_EQ(error_of("normal_load[uN],friction[uN]\n1,2\n2,3\n3,4\n", "coulomb"),
             "data.csv:1:1: missing column lateral_force (a quantity in N or a prefixed unit of it, "

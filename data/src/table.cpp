@@ -24,15 +24,93 @@ std::string trim(std::string_view text) {
   return std::string(text);
 }
 
-std::vector<std::string> split_fields(std::string_view line) {
+// How a table separates its fields: a comma, unless the header has none and has semicolons (the
+// CSV that spreadsheets write in locales with a decimal comma, e.g. Excel in German or French,
+// where "1,5" is one and a half) or tabs (instrument text exports).
+struct Dialect {
+  char separator = ',';
+  bool decimal_comma = false;  // only with semicolons, where a comma cannot separate fields
+};
+
+Dialect dialect_of(std::string_view header) {
+  bool quoted = false, comma = false, semicolon = false, tab = false;
+  for (const char c : header) {
+    if (c == '"') quoted = !quoted;
+    if (quoted) continue;
+    comma = comma || c == ',';
+    semicolon = semicolon || c == ';';
+    tab = tab || c == '\t';
+  }
+  if (comma || !(semicolon || tab)) return {};
+  return semicolon ? Dialect{';', true} : Dialect{'\t', false};
+}
+
+// The fields of one line (RFC 4180 quoting: a field in double quotes may hold the separator, and
+// "" inside it is one quote), trimmed. `where(column)` names a field for messages.
+template <class Where>
+std::vector<std::string> split_fields(std::string_view line, char separator, const Where& where) {
   std::vector<std::string> fields;
-  std::size_t start = 0;
-  for (std::size_t k = 0; k <= line.size(); ++k)
-    if (k == line.size() || line[k] == ',') {
-      fields.push_back(trim(line.substr(start, k - start)));
-      start = k + 1;
+  std::size_t k = 0;
+  while (true) {
+    const int column = static_cast<int>(fields.size()) + 1;
+    while (k < line.size() && line[k] != separator && (line[k] == ' ' || line[k] == '\t')) ++k;
+    std::string field;
+    if (k < line.size() && line[k] == '"') {
+      for (++k;; ++k) {
+        if (k == line.size())
+          throw InputError(where(column) + ": a quoted field runs to the end of the line: expected "
+                           "a closing \" (a field cannot span lines)");
+        if (line[k] == '"') {
+          if (k + 1 < line.size() && line[k + 1] == '"') {
+            field += '"';
+            ++k;
+            continue;
+          }
+          ++k;
+          break;
+        }
+        field += line[k];
+      }
+      while (k < line.size() && line[k] != separator && (line[k] == ' ' || line[k] == '\t' ||
+                                                         line[k] == '\r'))
+        ++k;
+      if (k < line.size() && line[k] != separator)
+        throw InputError(where(column) + ": expected a separator after the closing quote, found \"" +
+                         std::string(line.substr(k, 1)) + "\"");
+      fields.push_back(std::move(field));
+    } else {
+      const std::size_t end = std::min(line.find(separator, k), line.size());
+      fields.push_back(trim(line.substr(k, end - k)));
+      k = end;
     }
-  return fields;
+    if (k >= line.size()) return fields;
+    ++k;  // the separator
+  }
+}
+
+// A cell as a number: with a decimal comma in semicolon-separated tables ("1,5" is 1.5).
+bool parse_cell(const std::string& cell, const Dialect& dialect, double& number) {
+  if (!dialect.decimal_comma || cell.find(',') == std::string::npos)
+    return parse_double(cell, number);
+  // "1.234,5" (a thousands dot) is refused: with the comma read as a point it has two points.
+  std::string pointed = cell;
+  std::replace(pointed.begin(), pointed.end(), ',', '.');
+  return parse_double(pointed, number);
+}
+
+// What a cell that is not a number was expected to be, with a hint when a decimal comma is the
+// likely cause.
+std::string not_a_number(const std::string& what, const std::string& cell, const Dialect& dialect) {
+  std::string message = what + ": expected a finite number, found \"" + cell + "\"";
+  double ignored = 0.0;
+  if (!dialect.decimal_comma && cell.find(',') != std::string::npos) {
+    std::string pointed = cell;
+    std::replace(pointed.begin(), pointed.end(), ',', '.');
+    if (parse_double(pointed, ignored))
+      message += " (a decimal comma is read only in tables separated by semicolons; write a "
+                 "decimal point)";
+  }
+  return message;
 }
 
 // "name[unit]" -> name, unit; InputError when the brackets are missing.
@@ -53,8 +131,21 @@ Table parse_lines(io::LineReader& reader, const std::string& source) {
   table.source = source;
   std::vector<TableColumn> raw;  // in file order, sigma columns included
   bool header_seen = false;
+  Dialect dialect;
   auto at = [&](int line, int column) {
     return source + ":" + std::to_string(line) + ":" + std::to_string(column);
+  };
+  // Metadata numbers above the header wait for it: it tells whether "0,3" is a decimal comma.
+  struct PendingNumber {
+    std::string key, value, where;
+    Unit unit;
+  };
+  std::vector<PendingNumber> pending;
+  auto set_number = [&](const PendingNumber& entry) {
+    double number = 0.0;
+    if (!parse_cell(entry.value, dialect, number))
+      throw InputError(not_a_number(entry.where + ": metadata " + entry.key, entry.value, dialect));
+    table.metadata_si[entry.key] = to_si(number, entry.unit);
   };
   while (char* text = reader.next_line()) {
     const int line = static_cast<int>(reader.get_file_line());
@@ -68,12 +159,12 @@ Table parse_lines(io::LineReader& reader, const std::string& source) {
       const std::string value = trim(std::string_view(body).substr(colon + 1));
       if (key_field.find('[') != std::string::npos) {
         const auto [key, unit_text] = split_name_unit(key_field, at(line, 1));
-        const Unit unit = parse_unit(unit_text, at(line, 1) + ": metadata " + key);
-        double number = 0.0;
-        if (!parse_double(value, number))
-          throw InputError(at(line, static_cast<int>(content.find(':')) + 2) + ": metadata " + key +
-                           ": expected a finite number, found \"" + value + "\"");
-        table.metadata_si[key] = to_si(number, unit);
+        PendingNumber entry{key, value, at(line, static_cast<int>(content.find(':')) + 2),
+                            parse_unit(unit_text, at(line, 1) + ": metadata " + key)};
+        if (header_seen)
+          set_number(entry);
+        else
+          pending.push_back(std::move(entry));
         table.metadata[key] = value;
         table.metadata_line[key] = line;
       } else {
@@ -82,9 +173,12 @@ Table parse_lines(io::LineReader& reader, const std::string& source) {
       }
       continue;
     }
-    const std::vector<std::string> fields = split_fields(content);
+    if (!header_seen) dialect = dialect_of(content);
+    const std::vector<std::string> fields =
+        split_fields(content, dialect.separator, [&](int column) { return at(line, column); });
     if (!header_seen) {
       header_seen = true;
+      for (const auto& entry : pending) set_number(entry);
       for (std::size_t k = 0; k < fields.size(); ++k) {
         const int column = static_cast<int>(k) + 1;
         auto [name, unit_text] = split_name_unit(fields[k], at(line, column));
@@ -106,9 +200,9 @@ Table parse_lines(io::LineReader& reader, const std::string& source) {
                        std::to_string(fields.size()));
     for (std::size_t k = 0; k < fields.size(); ++k) {
       double number = 0.0;
-      if (!parse_double(fields[k], number))
-        throw InputError(at(line, static_cast<int>(k) + 1) + ": " + raw[k].name +
-                         ": expected a finite number, found \"" + fields[k] + "\"");
+      if (!parse_cell(fields[k], dialect, number))
+        throw InputError(not_a_number(at(line, static_cast<int>(k) + 1) + ": " + raw[k].name,
+                                      fields[k], dialect));
       raw[k].values.push_back(to_si(number, raw[k].unit));
     }
     table.row_lines.push_back(line);

@@ -579,7 +579,8 @@ void Bed::step() {
     position[p] = x;
     predicted_velocity[p] = v + dv;
     predicted_spin[p] = w + dw;
-    // pack_hot, from the values at hand
+    // pack_hot, from the values at hand: calling it reloads the arrays (callgrind: the drift
+    // then takes 240 M instructions instead of 156 M, bed_bench --only linear:1:1 --quick).
     hot[p] = {.position = x,
               .predicted_velocity = v + dv,
               .predicted_spin = w + dw,

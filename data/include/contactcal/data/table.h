@@ -7,6 +7,9 @@
 //   3,1.9,0.1
 //
 // A column NAME_sigma holds the standard deviation of NAME, in a unit of the same dimension.
+// Fields are separated by commas; a header without commas may use semicolons instead (then "1,5"
+// is a decimal comma: the CSV of spreadsheets in such locales) or tabs. A field may be quoted
+// ("normal_load[uN]", RFC 4180).
 // Every problem is an InputError "FILE:LINE:COLUMN: what was expected, what was found".
 #pragma once
 

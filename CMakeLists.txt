@@ -38,6 +38,14 @@ if(CONTACTCAL_SANITIZE)
   add_compile_definitions(CONTACTCAL_SANITIZED=1)  # contact/include/contactcal/contact/scalar.h
 endif()
 
+# libFuzzer targets (scripts/fuzz.sh, clang). The libraries they call are compiled with the
+# fuzzer's coverage instrumentation too: without it libFuzzer sees only the targets' own few lines
+# (89 edges for the CSV reader) and mutates blindly.
+option(CONTACTCAL_FUZZ "Build the libFuzzer targets only (clang; scripts/fuzz.sh)" OFF)
+if(CONTACTCAL_FUZZ)
+  add_compile_options(-fsanitize=fuzzer-no-link)
+endif()
+
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)
 find_package(Ceres REQUIRED)
 find_package(GSL REQUIRED)
@@ -54,7 +62,6 @@ add_subdirectory(experiments)
 add_subdirectory(data)
 add_subdirectory(fit)
 
-option(CONTACTCAL_FUZZ "Build the libFuzzer targets only (clang; scripts/fuzz.sh)" OFF)
 if(CONTACTCAL_FUZZ)
   add_subdirectory(fuzz)
   return()

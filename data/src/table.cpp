@@ -88,14 +88,16 @@ std::vector<std::string> split_fields(std::string_view line, char separator, con
   }
 }
 
-// A cell as a number: with a decimal comma in semicolon-separated tables ("1,5" is 1.5).
+// The cell with its commas read as decimal points.
+std::string comma_as_point(std::string cell) {
+  std::replace(cell.begin(), cell.end(), ',', '.');
+  return cell;
+}
+
+// A cell as a number: with a decimal comma in semicolon-separated tables ("1,5" is 1.5). A
+// thousands dot, "1.234,5", is refused: read with the comma as a point it has two points.
 bool parse_cell(const std::string& cell, const Dialect& dialect, double& number) {
-  if (!dialect.decimal_comma || cell.find(',') == std::string::npos)
-    return parse_double(cell, number);
-  // "1.234,5" (a thousands dot) is refused: with the comma read as a point it has two points.
-  std::string pointed = cell;
-  std::replace(pointed.begin(), pointed.end(), ',', '.');
-  return parse_double(pointed, number);
+  return parse_double(dialect.decimal_comma ? comma_as_point(cell) : cell, number);
 }
 
 // What a cell that is not a number was expected to be, with a hint when a decimal comma is the
@@ -103,13 +105,10 @@ bool parse_cell(const std::string& cell, const Dialect& dialect, double& number)
 std::string not_a_number(const std::string& what, const std::string& cell, const Dialect& dialect) {
   std::string message = what + ": expected a finite number, found \"" + cell + "\"";
   double ignored = 0.0;
-  if (!dialect.decimal_comma && cell.find(',') != std::string::npos) {
-    std::string pointed = cell;
-    std::replace(pointed.begin(), pointed.end(), ',', '.');
-    if (parse_double(pointed, ignored))
-      message += " (a decimal comma is read only in tables separated by semicolons; write a "
-                 "decimal point)";
-  }
+  if (!dialect.decimal_comma && cell.find(',') != std::string::npos &&
+      parse_double(comma_as_point(cell), ignored))
+    message += " (a decimal comma is read only in tables separated by semicolons; write a "
+               "decimal point)";
   return message;
 }
 

@@ -78,8 +78,23 @@ struct FitCommandOptions {
   std::string loss = "none";
   double loss_scale = 1.0;
   std::vector<std::string> start, bounds;
+  std::vector<std::string> columns;  // NAME[UNIT]=HEADER
   int max_iterations = 200;
 };
+
+// NAME[UNIT]=HEADER for --column: the header field HEADER of the files is the column NAME[UNIT].
+ColumnNames parse_columns(const std::vector<std::string>& items) {
+  ColumnNames columns;
+  for (const auto& item : items) {
+    const auto k = item.find('=');
+    if (k == std::string::npos || k == 0 || k + 1 == item.size())
+      throw InputError("--column " + item + ": expected NAME[UNIT]=HEADER, e.g. "
+                       "normal_load[uN]=\"Load (uN)\"");
+    columns[item.substr(k + 1)] = item.substr(0, k);
+  }
+  check_column_names(columns, "--column");
+  return columns;
+}
 
 // NAME=VALUE (SI) for --start, NAME=LOW:HIGH for --bounds.
 void parse_start_and_bounds(const std::vector<std::string>& start,
@@ -142,12 +157,16 @@ void add_fit_command(CLI::App& app, Action& action) {
                   "residual size where the robust loss starts to downweight (data units, SI)");
   fit->add_option("--start", options->start, "NAME=VALUE: starting value of a parameter (SI)");
   fit->add_option("--bounds", options->bounds, "NAME=LOW:HIGH: bounds of a parameter (SI)");
+  fit->add_option("--column", options->columns,
+                  "NAME[UNIT]=HEADER: read the files' header field HEADER as the column NAME[UNIT] "
+                  "(an instrument's export, e.g. normal_load[uN]=\"Load (uN)\")");
   fit->add_option("--max-iterations", options->max_iterations, "solver iterations (default 200)")
       ->check(CLI::Range(1, 100000));
   fit->callback([options, &action]() {
     action = [options]() {
       std::vector<Table> tables;
-      for (const auto& f : options->files) tables.push_back(read_table(f));
+      const ColumnNames columns = parse_columns(options->columns);
+      for (const auto& f : options->files) tables.push_back(read_table(f, columns));
       FitSettings settings =
           fit_settings(options->lambda, options->pull_off, options->loss, options->loss_scale);
       parse_start_and_bounds(options->start, options->bounds, settings.options);

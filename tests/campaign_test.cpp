@@ -62,6 +62,28 @@ TEST(Campaign, StartAndBoundsAreCheckedWhenRead) {
             ": fits[0].start.tau: expected a number (SI), found \"600 s\"");
 }
 
+TEST(Campaign, ColumnMappingsAreReadAndChecked) {
+  const auto csv = std::filesystem::path(::testing::TempDir()) /
+                   ("campaign_columns_" + std::to_string(::getpid()) + ".txt");
+  std::ofstream(csv) << "Load (uN)\tLateral (uN)\n1\t0.3\n2\t0.5\n3\t0.8\n";
+  const Campaign c = parse_campaign(
+      "{\"fits\": [{\"name\": \"a\", \"model\": \"coulomb\", \"files\": [\"" + csv.string() +
+          "\"], \"columns\": {\"normal_load[uN]\": \"Load (uN)\", \"lateral_force[uN]\": "
+          "\"Lateral (uN)\"}}]}",
+      "campaign.json");
+  ASSERT_EQ(c.fits.size(), 1u);
+  EXPECT_EQ(c.fits[0].columns, (ColumnNames{{"Load (uN)", "normal_load[uN]"},
+                                             {"Lateral (uN)", "lateral_force[uN]"}}));
+  std::filesystem::remove(csv);
+  EXPECT_EQ(error_of("{\"fits\": [{\"name\": \"a\", \"model\": \"coulomb\", \"files\": [\"x.csv\"], "
+                     "\"columns\": {\"normal_load[uN]\": 1}}]}"),
+            ": fits[0].columns.normal_load[uN]: expected the header field as a string, found 1");
+  EXPECT_EQ(error_of("{\"fits\": [{\"name\": \"a\", \"model\": \"coulomb\", \"files\": [\"x.csv\"], "
+                     "\"columns\": {\"normal_load\": \"Load\"}}]}"),
+            ": fits[0].columns \"Load\": expected NAME[UNIT] (e.g. normal_load[uN], [1] if "
+            "dimensionless), found \"normal_load\"");
+}
+
 TEST(Campaign, FuzzFindingsStayInputErrors) {
   // Every input in fuzz/corpus/campaign (crashes found by scripts/fuzz.sh, kept) must end in an
   // InputError or a campaign, never another exception. The 2026-12-14 finding: a file name longer

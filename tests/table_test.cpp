@@ -65,6 +65,45 @@ TEST(Table, ReadsSemicolonTabAndQuotedTablesAsTheCommaSeparatedOne) {
   EXPECT_NE(odd.find("say \"hi\""), nullptr);
 }
 
+// An instrument's export with its own header names, read through a column mapping: the mapped
+// columns must hold exactly the values of the same table written with NAME[UNIT] headers, and the
+// export's other columns are left unread.
+TEST(Table, ReadsAnExportThroughAColumnMapping) {
+  const Table reference =
+      parse_table("normal_load[uN],lateral_force[uN]\n1.5,0.9\n2.5,1.4\n", "reference.csv");
+  const std::string export_text =
+      "Time (s)\tLoad (\xC2\xB5N)\tLateral (\xC2\xB5N)\tDepth (V)\n0\t1.5\t0.9\t0.1\n1\t2.5\t1.4\t0.2\n";
+  const ColumnNames columns{{"Load (\xC2\xB5N)", "normal_load[uN]"},
+                            {"Lateral (\xC2\xB5N)", "lateral_force[uN]"}};
+  const Table t = parse_table(export_text, "export.txt", columns);
+  ASSERT_EQ(t.rows(), 2u);
+  ASSERT_EQ(t.columns.size(), 2u);  // Time and Depth unread
+  for (const char* name : {"normal_load", "lateral_force"})
+    for (std::size_t row = 0; row < 2; ++row)
+      EXPECT_EQ(t.require(name, "N").values[row], reference.require(name, "N").values[row]);
+  EXPECT_EQ(t.require("lateral_force", "N").file_column, 3);  // messages name the export's column
+  // A mapped field the header does not have, and a mapping that is not NAME[UNIT].
+  try {
+    parse_table(export_text, "export.txt", {{"Load (uN)", "normal_load[uN]"}});
+    ADD_FAILURE() << "no error";
+  } catch (const InputError& e) {
+    EXPECT_STREQ(e.what(),
+                 "export.txt:1:1: the column \"Load (uN)\" given for normal_load[uN] is not in the "
+                 "header, which has \"Time (s)\", \"Load (\xC2\xB5N)\", \"Lateral (\xC2\xB5N)\", "
+                 "\"Depth (V)\"");
+  }
+  try {
+    check_column_names({{"Load", "normal_load[uX]"}}, "--column");
+    ADD_FAILURE() << "no error";
+  } catch (const InputError& e) {
+    EXPECT_STREQ(e.what(),
+                 "--column \"Load\": column normal_load: unknown unit \"uX\" in \"uX\" (expected SI "
+                 "prefixes p n u m c k M G on N, m, s, Pa, J, K, g, rad, or degC, deg, min, h, 1)");
+  }
+  // Without a mapping an export header is refused as before.
+  EXPECT_THROW(parse_table(export_text, "export.txt"), InputError);
+}
+
 TEST(Table, EveryBadInputGetsOneMessageWithFileLineAndColumn) {
   EXPECT_EQ(error_of(""), "data.csv:1:1: empty file: expected a header NAME[UNIT],...");
   EXPECT_EQ(error_of("normal_load[uN],lateral_force\n1,2\n"),

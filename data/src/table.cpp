@@ -125,10 +125,12 @@ std::pair<std::string, std::string> split_name_unit(const std::string& field, co
   return {name, field.substr(open + 1, close - open - 1)};
 }
 
-Table parse_lines(io::LineReader& reader, const std::string& source) {
+Table parse_lines(io::LineReader& reader, const std::string& source, const ColumnNames& columns) {
   Table table;
   table.source = source;
   std::vector<TableColumn> raw;  // in file order, sigma columns included
+  // With a column mapping, the other fields of an export that are not NAME[UNIT] are left unread.
+  std::vector<bool> unread;
   bool header_seen = false;
   Dialect dialect;
   auto at = [&](int line, int column) {
@@ -178,9 +180,25 @@ Table parse_lines(io::LineReader& reader, const std::string& source) {
     if (!header_seen) {
       header_seen = true;
       for (const auto& entry : pending) set_number(entry);
+      for (const auto& [field, meaning] : columns)
+        if (std::find(fields.begin(), fields.end(), field) == fields.end()) {
+          std::string present;
+          for (const auto& f : fields) present += (present.empty() ? "\"" : ", \"") + f + "\"";
+          throw InputError(at(line, 1) + ": the column \"" + field + "\" given for " + meaning +
+                           " is not in the header, which has " + present);
+        }
       for (std::size_t k = 0; k < fields.size(); ++k) {
         const int column = static_cast<int>(k) + 1;
-        auto [name, unit_text] = split_name_unit(fields[k], at(line, column));
+        const auto mapped = columns.find(fields[k]);
+        const bool bracketed = !fields[k].empty() && fields[k].back() == ']' &&
+                               fields[k].find('[') != std::string::npos;
+        unread.push_back(!columns.empty() && mapped == columns.end() && !bracketed);
+        if (unread.back()) {
+          raw.emplace_back();
+          continue;
+        }
+        auto [name, unit_text] = split_name_unit(
+            mapped == columns.end() ? fields[k] : mapped->second, at(line, column));
         for (const auto& previous : raw)
           if (previous.name == name)
             throw InputError(at(line, column) + ": column \"" + name + "\" appears twice (also column " +
@@ -198,6 +216,7 @@ Table parse_lines(io::LineReader& reader, const std::string& source) {
                        ": expected " + std::to_string(raw.size()) + " values as in the header, found " +
                        std::to_string(fields.size()));
     for (std::size_t k = 0; k < fields.size(); ++k) {
+      if (unread[k]) continue;
       double number = 0.0;
       if (!parse_cell(fields[k], dialect, number))
         throw InputError(not_a_number(at(line, static_cast<int>(k) + 1) + ": " + raw[k].name,
@@ -212,7 +231,7 @@ Table parse_lines(io::LineReader& reader, const std::string& source) {
   // Attach NAME_sigma columns to NAME.
   for (auto& c : raw) {
     const bool is_sigma = c.name.size() > 6 && c.name.ends_with("_sigma");
-    if (!is_sigma) table.columns.push_back(c);
+    if (!is_sigma && !c.name.empty()) table.columns.push_back(c);  // unnamed: left unread
   }
   for (const auto& c : raw) {
     if (!(c.name.size() > 6 && c.name.ends_with("_sigma"))) continue;
@@ -238,6 +257,14 @@ Table parse_lines(io::LineReader& reader, const std::string& source) {
 }
 
 }  // namespace
+
+void check_column_names(const ColumnNames& columns, const std::string& where) {
+  for (const auto& [field, meaning] : columns) {
+    const std::string at = where + " \"" + field + "\"";
+    const auto [name, unit_text] = split_name_unit(meaning, at);
+    parse_unit(unit_text, at + ": column " + name);
+  }
+}
 
 const TableColumn* Table::find(const std::string& name) const {
   for (const auto& c : columns)
@@ -276,22 +303,22 @@ std::string Table::where(const TableColumn& column, std::size_t row) const {
   return source + ":" + std::to_string(row_lines.at(row)) + ":" + std::to_string(column.file_column);
 }
 
-Table read_table(const std::string& path) {
+Table read_table(const std::string& path, const ColumnNames& columns) {
   std::error_code status;
   if (!std::filesystem::is_regular_file(path, status))
     throw InputError(path + ": " + (status ? "cannot be opened (" + status.message() + ")" : "no such file"));
   try {
     io::LineReader reader(path);
-    return parse_lines(reader, path);
+    return parse_lines(reader, path, columns);
   } catch (const io::error::base& error) {
     throw InputError(path + ": " + error.what());
   }
 }
 
-Table parse_table(const std::string& text, const std::string& source) {
+Table parse_table(const std::string& text, const std::string& source, const ColumnNames& columns) {
   try {
     io::LineReader reader(source, text.data(), text.data() + text.size());
-    return parse_lines(reader, source);
+    return parse_lines(reader, source, columns);
   } catch (const io::error::base& error) {
     throw InputError(source + ": " + error.what());
   }

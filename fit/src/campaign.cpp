@@ -118,6 +118,19 @@ Campaign parse_campaign(const std::string& text, const std::filesystem::path& pa
                          f["max_iterations"].dump());
       fit.settings.options.max_iterations = f["max_iterations"].get<int>();
     }
+    // An instrument's header fields read as NAME[UNIT]: {"normal_load[uN]": "Load (uN)"}.
+    if (f.contains("columns")) {
+      if (!f["columns"].is_object())
+        throw InputError(at + ".columns: expected {\"NAME[UNIT]\": \"header field\"}, found " +
+                         f["columns"].dump());
+      for (const auto& [meaning, field] : f["columns"].items()) {
+        if (!field.is_string())
+          throw InputError(at + ".columns." + meaning + ": expected the header field as a string, found " +
+                           field.dump());
+        fit.columns[field.get<std::string>()] = meaning;
+      }
+      check_column_names(fit.columns, at + ".columns");
+    }
     if (!f.contains("files") || !f["files"].is_array() || f["files"].empty())
       throw InputError(at + ".files: expected a non-empty array of CSV file names");
     for (const auto& file : f["files"]) {
@@ -241,7 +254,7 @@ CampaignSummary run_campaign(const Campaign& campaign, const std::filesystem::pa
     check_stop();
     progress(line.str());
     std::vector<Table> tables;
-    for (const auto& file : fit.files) tables.push_back(read_table(file.string()));
+    for (const auto& file : fit.files) tables.push_back(read_table(file.string(), fit.columns));
     FitOutput out = fit_model(fit.model, tables, fit.settings);
     for (const auto& w : out.result.warnings) summary.warnings.push_back(fit.name + ": " + w);
     if (!out.result.converged) summary.failures.push_back(fit.name);

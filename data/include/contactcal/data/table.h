@@ -51,8 +51,16 @@ struct Table {
   std::string where(const TableColumn& column, std::size_t row) const;
 };
 
-Table read_table(const std::string& path);
+// Header fields of an instrument's export as written, each mapped to the NAME[UNIT] it stands for
+// ("Load (uN)" -> "normal_load[uN]"): the export is read as if its header said NAME[UNIT] there.
+// Every field named must be in the header.
+using ColumnNames = std::map<std::string, std::string>;
+// InputError (prefixed by `where`) unless every mapped name is NAME[UNIT] with a known unit.
+void check_column_names(const ColumnNames& columns, const std::string& where);
+
+Table read_table(const std::string& path, const ColumnNames& columns = {});
 // The same from text in memory (tests, fuzzing); `source` names it in messages.
-Table parse_table(const std::string& text, const std::string& source);
+Table parse_table(const std::string& text, const std::string& source,
+                  const ColumnNames& columns = {});
 
 }  // namespace contactcal

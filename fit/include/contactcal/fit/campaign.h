@@ -18,6 +18,7 @@
 #include <vector>
 
 #include "contactcal/contact/error.h"
+#include "contactcal/data/table.h"
 #include "contactcal/fit/models.h"
 
 namespace contactcal {
@@ -25,6 +26,7 @@ namespace contactcal {
 struct CampaignFit {
   std::string name, model, title;
   std::vector<std::filesystem::path> files;
+  ColumnNames columns;  // "columns": {"NAME[UNIT]": "header field"}
   FitSettings settings;
   std::map<std::string, std::string> chapter;  // parameter -> the chapter's printed value
 };

@@ -72,12 +72,12 @@ TEST(Table, ReadsAnExportThroughAColumnMapping) {
   const Table reference =
       parse_table("normal_load[uN],lateral_force[uN]\n1.5,0.9\n2.5,1.4\n", "reference.csv");
   const std::string export_text =
-      "Time (s)\tLoad (\xC2\xB5N)\tLateral (\xC2\xB5N)\tDepth (V)\n0\t1.5\t0.9\t0.1\n1\t2.5\t1.4\t0.2\n";
+      "Time (s)\tLoad (\xC2\xB5N)\tLateral (\xC2\xB5N)\tDepth [V]\n0\t1.5\t0.9\t0.1\n1\t2.5\t1.4\t0.2\n";
   const ColumnNames columns{{"Load (\xC2\xB5N)", "normal_load[uN]"},
                             {"Lateral (\xC2\xB5N)", "lateral_force[uN]"}};
   const Table t = parse_table(export_text, "export.txt", columns);
   ASSERT_EQ(t.rows(), 2u);
-  ASSERT_EQ(t.columns.size(), 2u);  // Time and Depth unread
+  ASSERT_EQ(t.columns.size(), 2u);  // Time, and Depth in volts (no unit of contactcal's), unread
   for (const char* name : {"normal_load", "lateral_force"})
     for (std::size_t row = 0; row < 2; ++row)
       EXPECT_EQ(t.require(name, "N").values[row], reference.require(name, "N").values[row]);
@@ -90,7 +90,7 @@ TEST(Table, ReadsAnExportThroughAColumnMapping) {
     EXPECT_STREQ(e.what(),
                  "export.txt:1:1: the column \"Load (uN)\" given for normal_load[uN] is not in the "
                  "header, which has \"Time (s)\", \"Load (\xC2\xB5N)\", \"Lateral (\xC2\xB5N)\", "
-                 "\"Depth (V)\"");
+                 "\"Depth [V]\"");
   }
   try {
     check_column_names({{"Load", "normal_load[uX]"}}, "--column");

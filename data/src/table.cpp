@@ -125,11 +125,23 @@ std::pair<std::string, std::string> split_name_unit(const std::string& field, co
   return {name, field.substr(open + 1, close - open - 1)};
 }
 
+// Whether a header field is NAME[UNIT] with a known unit.
+bool is_column_header(const std::string& field) {
+  try {
+    const auto [name, unit_text] = split_name_unit(field, "");
+    parse_unit(unit_text, "");
+    return true;
+  } catch (const InputError&) {
+    return false;
+  }
+}
+
 Table parse_lines(io::LineReader& reader, const std::string& source, const ColumnNames& columns) {
   Table table;
   table.source = source;
   std::vector<TableColumn> raw;  // in file order, sigma columns included
-  // With a column mapping, the other fields of an export that are not NAME[UNIT] are left unread.
+  // With a column mapping, the export's other fields that are not NAME[UNIT] with a known unit
+  // are left unread.
   std::vector<bool> unread;
   bool header_seen = false;
   Dialect dialect;
@@ -190,9 +202,8 @@ Table parse_lines(io::LineReader& reader, const std::string& source, const Colum
       for (std::size_t k = 0; k < fields.size(); ++k) {
         const int column = static_cast<int>(k) + 1;
         const auto mapped = columns.find(fields[k]);
-        const bool bracketed = !fields[k].empty() && fields[k].back() == ']' &&
-                               fields[k].find('[') != std::string::npos;
-        unread.push_back(!columns.empty() && mapped == columns.end() && !bracketed);
+        unread.push_back(!columns.empty() && mapped == columns.end() &&
+                         !is_column_header(fields[k]));
         if (unread.back()) {
           raw.emplace_back();
           continue;

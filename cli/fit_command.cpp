@@ -90,9 +90,8 @@ ColumnNames parse_columns(const std::vector<std::string>& items) {
     if (k == std::string::npos || k == 0 || k + 1 == item.size())
       throw InputError("--column " + item + ": expected NAME[UNIT]=HEADER, e.g. "
                        "normal_load[uN]=\"Load (uN)\"");
-    columns[item.substr(k + 1)] = item.substr(0, k);
+    add_column_name(columns, item.substr(0, k), item.substr(k + 1), "--column");
   }
-  check_column_names(columns, "--column");
   return columns;
 }
 

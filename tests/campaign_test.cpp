@@ -74,6 +74,9 @@ TEST(Campaign, ColumnMappingsAreReadAndChecked) {
   ASSERT_EQ(c.fits.size(), 1u);
   EXPECT_EQ(c.fits[0].columns, (ColumnNames{{"Load (uN)", "normal_load[uN]"},
                                              {"Lateral (uN)", "lateral_force[uN]"}}));
+  // The fit's files read through its mapping, as run_campaign reads them: 2 uN in SI.
+  const Table t = read_table(c.fits[0].files[0].string(), c.fits[0].columns);
+  EXPECT_EQ(t.require("normal_load", "N").values[1], 2.0 * 1e-6);
   std::filesystem::remove(csv);
   EXPECT_EQ(error_of("{\"fits\": [{\"name\": \"a\", \"model\": \"coulomb\", \"files\": [\"x.csv\"], "
                      "\"columns\": {\"normal_load[uN]\": 1}}]}"),

@@ -92,16 +92,33 @@ TEST(Table, ReadsAnExportThroughAColumnMapping) {
                  "header, which has \"Time (s)\", \"Load (\xC2\xB5N)\", \"Lateral (\xC2\xB5N)\", "
                  "\"Depth [V]\"");
   }
+  ColumnNames built;
+  auto add_error = [&](const std::string& meaning, const std::string& field) -> std::string {
+    try {
+      add_column_name(built, meaning, field, "--column");
+    } catch (const InputError& e) {
+      return e.what();
+    }
+    return "no error";
+  };
+  EXPECT_EQ(add_error("normal_load[uX]", "Load"),
+            "--column \"Load\": column normal_load: unknown unit \"uX\" in \"uX\" (expected SI "
+            "prefixes p n u m c k M G on N, m, s, Pa, J, K, g, rad, or degC, deg, min, h, 1)");
+  EXPECT_TRUE(built.empty()) << "a refused mapping was kept";
+  // One header field read as two columns would lose one of them: refused.
+  EXPECT_EQ(add_error("normal_load[uN]", "Load"), "no error");
+  EXPECT_EQ(add_error("lateral_force[uN]", "Load"),
+            "--column \"Load\": given for both normal_load[uN] and lateral_force[uN]: expected one "
+            "NAME[UNIT] per header field");
+  EXPECT_EQ(built, (ColumnNames{{"Load", "normal_load[uN]"}}));
+  // Without a mapping an export header is refused as before, at its first field.
   try {
-    check_column_names({{"Load", "normal_load[uX]"}}, "--column");
+    parse_table(export_text, "export.txt");
     ADD_FAILURE() << "no error";
   } catch (const InputError& e) {
-    EXPECT_STREQ(e.what(),
-                 "--column \"Load\": column normal_load: unknown unit \"uX\" in \"uX\" (expected SI "
-                 "prefixes p n u m c k M G on N, m, s, Pa, J, K, g, rad, or degC, deg, min, h, 1)");
+    EXPECT_STREQ(e.what(), "export.txt:1:1: expected NAME[UNIT] (e.g. normal_load[uN], [1] if "
+                           "dimensionless), found \"Time (s)\"");
   }
-  // Without a mapping an export header is refused as before.
-  EXPECT_THROW(parse_table(export_text, "export.txt"), InputError);
 }
 
 TEST(Table, EveryBadInputGetsOneMessageWithFileLineAndColumn) {

@@ -269,12 +269,15 @@ Table parse_lines(io::LineReader& reader, const std::string& source, const Colum
 
 }  // namespace
 
-void check_column_names(const ColumnNames& columns, const std::string& where) {
-  for (const auto& [field, meaning] : columns) {
-    const std::string at = where + " \"" + field + "\"";
-    const auto [name, unit_text] = split_name_unit(meaning, at);
-    parse_unit(unit_text, at + ": column " + name);
-  }
+void add_column_name(ColumnNames& columns, const std::string& meaning, const std::string& field,
+                     const std::string& where) {
+  const std::string at = where + " \"" + field + "\"";
+  const auto [name, unit_text] = split_name_unit(meaning, at);
+  parse_unit(unit_text, at + ": column " + name);
+  const auto [previous, added] = columns.emplace(field, meaning);
+  if (!added)
+    throw InputError(at + ": given for both " + previous->second + " and " + meaning +
+                     ": expected one NAME[UNIT] per header field");
 }
 
 const TableColumn* Table::find(const std::string& name) const {

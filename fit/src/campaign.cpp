@@ -127,9 +127,8 @@ Campaign parse_campaign(const std::string& text, const std::filesystem::path& pa
         if (!field.is_string())
           throw InputError(at + ".columns." + meaning + ": expected the header field as a string, found " +
                            field.dump());
-        fit.columns[field.get<std::string>()] = meaning;
+        add_column_name(fit.columns, meaning, field.get<std::string>(), at + ".columns");
       }
-      check_column_names(fit.columns, at + ".columns");
     }
     if (!f.contains("files") || !f["files"].is_array() || f["files"].empty())
       throw InputError(at + ".files: expected a non-empty array of CSV file names");

@@ -55,8 +55,11 @@ struct Table {
 // ("Load (uN)" -> "normal_load[uN]"): the export is read as if its header said NAME[UNIT] there.
 // Every field named must be in the header.
 using ColumnNames = std::map<std::string, std::string>;
-// InputError (prefixed by `where`) unless every mapped name is NAME[UNIT] with a known unit.
-void check_column_names(const ColumnNames& columns, const std::string& where);
+// Maps the header field `field` to `meaning`; InputError prefixed by `where` unless `meaning` is
+// NAME[UNIT] with a known unit and `field` is not mapped already (the --column option and a
+// campaign's "columns" both build their mapping through it).
+void add_column_name(ColumnNames& columns, const std::string& meaning, const std::string& field,
+                     const std::string& where);
 
 Table read_table(const std::string& path, const ColumnNames& columns = {});
 // The same from text in memory (tests, fuzzing); `source` names it in messages.

@@ -46,6 +46,25 @@ if(CONTACTCAL_FUZZ)
   add_compile_options(-fsanitize=fuzzer-no-link)
 endif()
 
+# AVX2 for the code that evaluates contacts several at a time (contact/include/contactcal/contact/
+# pack.h): the bed's pair loop (dem/src/bed.cpp) and the contact benchmarks. Without AVX a pack of
+# four lanes is split into SSE2 halves and runs slower than one contact at a time, so the pair
+# loop then takes the one-contact law. On by default where the build machine runs AVX2 code
+# (checked below); only those files get -mavx2, as the libraries users link (Ceres) are built for
+# baseline x86-64. No -mfma: without fused multiply-adds every product and sum is rounded as in
+# the baseline build (-ffp-contract=off says so explicitly).
+include(CheckCXXSourceRuns)
+set(CMAKE_REQUIRED_FLAGS -mavx2)
+check_cxx_source_runs("int main() { return __builtin_cpu_supports(\"avx2\") ? 0 : 1; }"
+                      CONTACTCAL_HOST_RUNS_AVX2)
+unset(CMAKE_REQUIRED_FLAGS)
+option(CONTACTCAL_AVX2 "Evaluate the bed's pair contacts four at a time with AVX2"
+       ${CONTACTCAL_HOST_RUNS_AVX2})
+set(CONTACTCAL_PACK_OPTIONS "")
+if(CONTACTCAL_AVX2 AND NOT CONTACTCAL_SANITIZE AND NOT CONTACTCAL_FUZZ)
+  set(CONTACTCAL_PACK_OPTIONS -mavx2 -ffp-contract=off)
+endif()
+
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)
 find_package(Ceres REQUIRED)
 find_package(GSL REQUIRED)

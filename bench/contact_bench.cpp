@@ -4,6 +4,7 @@
 
 #include <vector>
 
+#include "contactcal/contact/packed_law.h"
 #include "contactcal/experiments/integrator.h"
 
 namespace contactcal {
@@ -99,6 +100,56 @@ void BM_FullContactEvaluationThroughputFixedSlots(benchmark::State& state) {
   report_per_contact(state);
 }
 BENCHMARK(BM_FullContactEvaluationThroughputFixedSlots);
+
+// The same 1024 contacts kPackLanes at a time (packed_law.h: evaluate_contact on packs of contacts),
+// each pack's centres gathered from the contacts' own and its forces read lane by lane, as a
+// force loop would. `kHistoryInPacks`: the histories stay in pack layout between steps; else each
+// step gathers them from, and scatters them back to, one record per contact (the bed's layout).
+template <bool kHistoryInPacks>
+void BM_FullContactEvaluationPacked(benchmark::State& state) {
+  const auto model = full_model();
+  ContactBatch batch;
+  constexpr int kPacks = ContactBatch::kContacts / kPackLanes;
+  std::vector<ContactState<Pack>> packed_history(kPacks);
+  model.with_fixed_slots([&](const auto& law) CONTACTCAL_FLATTEN {
+    if constexpr (has_packed_form<std::decay_t<decltype(law)>>) {
+      const auto packed = packed_law(law);
+      const Vec3<Pack> rj = Vec3<Pack>::Zero(), vj = Vec3<Pack>::Zero();
+      const Vec3<Pack> vi(Pack(1e-3), Pack(-2e-3), Pack(-1e-3)), wi(Pack(10), Pack(-20), Pack(30)),
+          wj(Pack(-5), Pack(2), Pack(1));
+      const Pack radius(8.5e-6), mass(1e-11);
+      for (auto _ : state) {
+        double sink = 0;
+        for (int p = 0; p < kPacks; ++p) {
+          const auto centre =
+              vector_pack_of([&](int lane) { return batch.centres[p * kPackLanes + lane]; });
+          const auto g = sphere_sphere_geometry<Pack>(centre, radius, mass, rj, radius, mass);
+          const auto k = packed.kinematics(g, vi, wi, vj, wj);
+          if constexpr (kHistoryInPacks) {
+            const auto f = packed(g, k, packed_history[p], 1e-9, 293.15, nullptr);
+            for (int lane = 0; lane < kPackLanes; ++lane) sink += f.force_on_i.x().lane(lane);
+          } else {
+            std::array<ContactState<double>*, kPackLanes> states;
+            for (int lane = 0; lane < kPackLanes; ++lane)
+              states[lane] = &batch.history[p * kPackLanes + lane];
+            using Law = std::decay_t<decltype(law)>;
+            ContactState<Pack> s = gather_states<Law>(states);
+            const auto f = packed(g, k, s, 1e-9, 293.15, nullptr);
+            scatter_states<Law>(s, states);
+            for (int lane = 0; lane < kPackLanes; ++lane) sink += f.force_on_i.x().lane(lane);
+          }
+        }
+        benchmark::DoNotOptimize(sink);
+      }
+    } else {
+      state.SkipWithError("the full law has no packed form");
+    }
+  });
+  report_per_contact(state);
+}
+BENCHMARK(BM_FullContactEvaluationPacked<true>)->Name("BM_FullContactEvaluationPacked");
+BENCHMARK(BM_FullContactEvaluationPacked<false>)
+    ->Name("BM_FullContactEvaluationPackedGatherHistory");
 
 // 10^5 velocity-Verlet steps of a sphere held on a wall by a load-controlled flat indenter and
 // sheared sideways: two contacts with the full model per step.

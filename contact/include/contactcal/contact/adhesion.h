@@ -48,12 +48,13 @@ struct LinearReversibleAdhesion {
   }
 
   T force(const ContactGeometry<T>& g) const {
-    if (!(g.overlap < 0.0)) return f_pull;
+    const auto in_tail = g.overlap < 0.0;
+    if (!any_lane(in_tail)) return f_pull;
     const T tail = k_c * g.overlap + f_pull;
-    return tail > 0.0 ? tail : T(0.0);
+    return choose(in_tail, choose(tail > 0.0, tail, T(0.0)), f_pull);
   }
   T pull_off(const ContactGeometry<T>&) const { return f_pull; }
-  double range() const { return value_of(f_pull) / value_of(k_c); }
+  double range() const { return parameter_value(f_pull) / parameter_value(k_c); }
 };
 
 // Derjaguin-Muller-Toporov: f_a = 2 pi w R* in contact, 0 outside (DMT 1975; Johnson 1985 Sec. 5.5).
@@ -76,7 +77,7 @@ struct DmtAdhesion {
     return 2.0 * std::numbers::pi * work_of_adhesion * g.reduced_radius;
   }
   T force(const ContactGeometry<T>& g) const {
-    return g.overlap > 0.0 ? pull_off(g) : T(0.0);
+    return choose(g.overlap > 0.0, pull_off(g), T(0.0));
   }
   double range() const { return 0.0; }
 };

@@ -53,7 +53,7 @@ struct ContactForces {
   Vec3<T> rolling_torque = Vec3<T>::Zero();  // M^ro on i
   Vec3<T> torsion_torque = Vec3<T>::Zero();  // M^to on i
   T sinter_rate{0.0};         // d(delta_p)/dt
-  bool active = false;        // inside the interaction range
+  MaskOf<T> active = false;   // inside the interaction range
 };
 
 template <class T>
@@ -164,6 +164,33 @@ CONTACTCAL_INLINE T sinter_cap(const Normal& normal) {
     return T(kInfinity);
 }
 
+// The lanes of a pack that are out of range: no force, the history ended (plastic overlap and
+// largest overlap zero, out of contact) and the springs as before the step, as for one contact.
+template <class T>
+CONTACTCAL_INLINE void end_out_of_range(const MaskOf<T>& in_range, const ContactState<T>& before,
+                                        ContactState<T>& s, ContactForces<T>& out) {
+  const T zero(0.0);
+  const Vec3<T> zero_vector = Vec3<T>::Zero();
+  s.plastic_overlap = choose(in_range, s.plastic_overlap, zero);
+  s.max_overlap = choose(in_range, s.max_overlap, zero);
+  s.sliding_spring = choose(in_range, s.sliding_spring, before.sliding_spring);
+  s.rolling_spring = choose(in_range, s.rolling_spring, before.rolling_spring);
+  s.torsion_spring = choose(in_range, s.torsion_spring, before.torsion_spring);
+  s.tangential_force = choose(in_range, s.tangential_force, before.tangential_force);
+  s.reversal_force = choose(in_range, s.reversal_force, before.reversal_force);
+  s.virgin_tangential_loading =
+      choose(in_range, s.virgin_tangential_loading, before.virgin_tangential_loading);
+  s.sliding_yielded = choose(in_range, s.sliding_yielded, before.sliding_yielded);
+  s.in_contact = in_range;
+  for (Vec3<T>* v : {&out.force_on_i, &out.torque_on_i, &out.torque_on_j, &out.sliding_force,
+                     &out.rolling_torque, &out.torsion_torque})
+    *v = choose(in_range, *v, zero_vector);
+  for (T* x : {&out.normal_force, &out.repulsion, &out.adhesion, &out.normal_load,
+               &out.sinter_rate})
+    *x = choose(in_range, *x, zero);
+  out.active = in_range;
+}
+
 }  // namespace detail
 
 // The evaluation of one contact, for any mix of run-time (variant) and compile-time slots:
@@ -181,8 +208,11 @@ CONTACTCAL_INLINE ContactForces<T> evaluate_contact(
   const ContactKinematics<T>& moved = displacement ? *displacement : k;
   ContactForces<T> out;
   // In contact, or within the adhesive range (only then is the range, a quotient, needed).
-  if (!(value_of(g.overlap) > 0.0) &&
-      !(value_of(g.overlap) > -with_model(adhesion, [](const auto& a) { return a.range(); }))) {
+  MaskOf<T> in_range = g.overlap > 0.0;
+  if (!all_lanes(in_range))
+    in_range = in_range ||
+               g.overlap > -with_model(adhesion, [](const auto& a) { return a.range(); });
+  if (!any_lane(in_range)) {
     // Out of range: the contact is gone. Eq. 8 lets delta_p follow delta below zero; the Luding
     // 2008 history ends with the contact, as in MercuryDPM.
     s.in_contact = false;
@@ -190,15 +220,20 @@ CONTACTCAL_INLINE ContactForces<T> evaluate_contact(
     s.max_overlap = T(0.0);
     return out;
   }
-  if (!s.in_contact) s.reset_springs();
+  // A pack with contacts both in and out of range (one contact is either): the lanes out of range
+  // end as in the branch above, their springs as they were (see the end).
+  [[maybe_unused]] ContactState<T> before;
+  if constexpr (is_pack<T>)
+    if (!all_lanes(in_range)) before = s;
+  s.reset_springs_where(!s.in_contact);
   s.in_contact = true;
   out.active = true;
 
   // Eq. 6: f^n = f_ep - gamma^n v^n - f_a
   out.repulsion = with_model(normal, [&](const auto& n) { return n.repulsion(g, s); });
-  const T damping =
-      g.overlap > 0.0 ? with_model(normal, [&](const auto& n) { return n.damping_coefficient(g); })
-                      : T(0.0);
+  const T damping = choose(
+      g.overlap > 0.0, with_model(normal, [&](const auto& n) { return n.damping_coefficient(g); }),
+      T(0.0));
   out.adhesion = with_model(adhesion, [&](const auto& a) { return a.force(g); });
   const T non_adhesive = out.repulsion - damping * k.normal_velocity;
   out.normal_force = non_adhesive - out.adhesion;
@@ -245,8 +280,10 @@ CONTACTCAL_INLINE ContactForces<T> evaluate_contact(
     out.sinter_rate = with_model(
         sinter, [&](const auto& m) { return m.rate(g, out.repulsion, pull_off, temperature); });
     s.plastic_overlap = min_of(T(s.plastic_overlap + out.sinter_rate * dt),
-                               detail::sinter_cap<T>(normal));
+                               T(detail::sinter_cap<T>(normal)));
   }
+  if constexpr (is_pack<T>)
+    if (!all_lanes(in_range)) detail::end_out_of_range(in_range, before, s, out);
   return out;
 }
 

@@ -36,14 +36,17 @@ struct ContactGeometry {
   Vec3<T> to_contact_j() const { return lever_j * normal; }
 
   // Hertz contact radius a = sqrt(R* delta) (chapter "Normal Contact Force"), 0 out of contact.
-  T contact_radius() const {
-    using std::sqrt;
-    return overlap > 0.0 ? sqrt(reduced_radius * overlap) : T(0.0);
-  }
+  T contact_radius() const { return root_of_overlap_times(reduced_radius); }
   // Sinter neck radius x = sqrt(2) a = sqrt(r_bar delta) (reading notes), 0 out of contact.
-  T neck_radius() const {
+  T neck_radius() const { return root_of_overlap_times(harmonic_mean_radius); }
+
+ private:
+  // sqrt(length delta) in contact, 0 out of it.
+  CONTACTCAL_INLINE T root_of_overlap_times(const T& length) const {
     using std::sqrt;
-    return overlap > 0.0 ? sqrt(harmonic_mean_radius * overlap) : T(0.0);
+    const auto touching = overlap > 0.0;
+    if (!any_lane(touching)) return T(0.0);
+    return choose(touching, T(sqrt(length * overlap)), T(0.0));
   }
 };
 
@@ -56,7 +59,8 @@ CONTACTCAL_INLINE ContactGeometry<T> sphere_sphere_geometry(const Vec3<T>& centr
   const T distance = safe_norm(separation);
   // Chapter "Notation": delta = r_i + r_j - |r_i - r_j|, n = (r_i - r_j) / |r_i - r_j|.
   g.overlap = radius_i + radius_j - distance;
-  if (distance > 0.0) g.normal = separation / distance;
+  const auto apart = distance > 0.0;
+  if (any_lane(apart)) g.normal = choose(apart, Vec3<T>(separation / distance), g.normal);
   const T corrected_radius_i = radius_i - 0.5 * g.overlap;
   g.contact_point = centre_i - corrected_radius_i * g.normal;
   g.lever_i = corrected_radius_i;

@@ -49,15 +49,20 @@ template <class T>
 CONTACTCAL_INLINE Vec3<T> rotate_into_tangent_plane(const Vec3<T>& spring, const Vec3<T>& normal) {
   using std::sqrt;
   const T along = spring.dot(normal);
-  if (!(value_of(along) != 0.0)) return spring;  // already tangential (or zero)
+  const auto tilted = along != 0.0;  // else already tangential (or zero)
+  if (!any_lane(tilted)) return spring;
   const T length_squared = spring.squaredNorm();
   const Vec3<T> projected = spring - along * normal;
   const T q = along * along / length_squared;
-  if (value_of(q) < 1e-6) return projected * (1.0 + q * (0.5 + 0.375 * q));
+  const auto small_turn = q < 1e-6;
+  const Vec3<T> series = projected * (1.0 + q * (0.5 + 0.375 * q));
+  if (all_lanes(small_turn)) return choose(tilted, series, spring);
   const T projected_squared = projected.squaredNorm();
   // A spring (nearly) along the normal has no tangential part left to rotate.
-  if (!(value_of(projected_squared) > 1e-20 * value_of(length_squared))) return projected;
-  return projected * sqrt(length_squared / projected_squared);
+  const auto along_normal = !(projected_squared > 1e-20 * length_squared);
+  const Vec3<T> rescaled = projected * T(sqrt(length_squared / projected_squared));
+  return choose(tilted, choose(small_turn, series, choose(along_normal, projected, rescaled)),
+                spring);
 }
 
 // Keeps a torsion spring parallel to the current normal, with its signed length unchanged. Its
@@ -67,12 +72,13 @@ template <class T>
 CONTACTCAL_INLINE Vec3<T> rotate_onto_normal(const Vec3<T>& spring, const Vec3<T>& normal) {
   const T along = spring.dot(normal);
   const T length_squared = spring.squaredNorm();
-  if (value_of(along) != 0.0) {
-    const T p = (length_squared - along * along) / (along * along);
-    if (value_of(p) < 1e-6) return (along * (1.0 + p * (0.5 - 0.125 * p))) * normal;
-  }
-  const T signed_length = along < 0.0 ? -safe_norm(spring) : safe_norm(spring);
-  return signed_length * normal;
+  const T p = (length_squared - along * along) / (along * along);
+  const auto small_turn = along != 0.0 && p < 1e-6;
+  const Vec3<T> series = (along * (1.0 + p * (0.5 - 0.125 * p))) * normal;
+  if (all_lanes(small_turn)) return series;
+  const T length = safe_norm(spring);
+  const T signed_length = choose(along < 0.0, T(-length), length);
+  return choose(small_turn, series, Vec3<T>(signed_length * normal));
 }
 
 }  // namespace contactcal

@@ -37,7 +37,7 @@ struct LinearNormal {
   }
 
   T repulsion(const ContactGeometry<T>& g, ContactState<T>&) const {
-    return g.overlap > 0.0 ? stiffness * g.overlap : T(0.0);
+    return choose(g.overlap > 0.0, T(stiffness * g.overlap), T(0.0));
   }
   T damping_coefficient(const ContactGeometry<T>&) const { return damping; }
   double collision_time(double effective_mass, double, double) const;
@@ -162,11 +162,13 @@ struct LudingPlasticNormal {
   // Eq. 7: k(delta_p) = k1 + (k_* - k1) (delta_p / delta_*)^psi; psi = 0 is Walton's constant k_*.
   T unloading_stiffness(const T& plastic_overlap) const {
     using std::pow;
-    if (value_of(psi) == 0.0) return k_max;
-    if (!(plastic_overlap > 0.0)) return k1;
-    const T ratio = min_of(plastic_overlap / delta_max, T(1.0));
-    if (value_of(psi) == 1.0) return k1 + (k_max - k1) * ratio;
-    return k1 + (k_max - k1) * pow(ratio, psi);
+    if (all_lanes(psi == 0.0)) return k_max;
+    const auto plastic = plastic_overlap > 0.0;
+    if (!any_lane(plastic)) return k1;
+    const T ratio = min_of(T(plastic_overlap / delta_max), T(1.0));
+    const T stiffness = all_lanes(psi == 1.0) ? T(k1 + (k_max - k1) * ratio)
+                                              : T(k1 + (k_max - k1) * pow(ratio, psi));
+    return choose(plastic, stiffness, k1);
   }
 
   // The loading-branch overlap whose plastic overlap is p: k(p)(delta - p) = k1 delta solved for
@@ -188,17 +190,34 @@ struct LudingPlasticNormal {
 
   // Largest root of Eq. 8's k(p)(delta - p) = k1 delta on [0, delta_*] (reading notes): p = 0 is
   // always a root; the physical branch is the one that grows with delta. Returns delta_* on the
-  // plateau and `current` when delta is below the yield overlap of the current branch.
-  double plastic_overlap_on_loading(double overlap, double current) const {
-    const double k1v = value_of(k1), kmv = value_of(k_max), dmv = value_of(delta_max),
-                 psiv = value_of(psi);
+  // plateau and `current` when delta is below the yield overlap of the current branch. V is
+  // double, or a Pack (the closed forms for psi = 1 and 0 on all lanes, Newton lane by lane).
+  template <class V>
+  V plastic_overlap_on_loading(const V& overlap, const V& current) const {
+    const double k1v = parameter_value(k1), kmv = parameter_value(k_max),
+                 dmv = parameter_value(delta_max), psiv = parameter_value(psi);
     // Plateau: D(delta_*) = k_* delta_* / (k_* - k1). Compared multiplied out (k_* > k1): the
     // elastic path of the hot loop then needs no division.
     const double gap = kmv - k1v;
-    if (overlap * gap >= kmv * dmv) return dmv;
-    if (psiv == 1.0)
-      return (overlap - current) * gap > k1v * dmv ? overlap - k1v * dmv / gap : current;
-    if (psiv == 0.0) return std::max(current, (1.0 - k1v / kmv) * overlap);
+    const auto plateau = overlap * gap >= kmv * dmv;
+    if (all_lanes(plateau)) return V(dmv);
+    V updated = current;
+    if (psiv == 1.0) {
+      const auto yields = (overlap - current) * gap > k1v * dmv;
+      if (any_lane(yields)) updated = choose(yields, V(overlap - k1v * dmv / gap), current);
+    } else if (psiv == 0.0) {
+      updated = max_of(current, V((1.0 - k1v / kmv) * overlap));
+    } else {
+      updated = lane_by_lane(
+          [&](double o, double c) { return plastic_overlap_by_newton(o, c); }, overlap, current);
+    }
+    return choose(plateau, V(dmv), updated);
+  }
+
+  // plastic_overlap_on_loading for psi other than 0 and 1, below the plateau.
+  double plastic_overlap_by_newton(double overlap, double current) const {
+    const double k1v = parameter_value(k1), kmv = parameter_value(k_max),
+                 dmv = parameter_value(delta_max), psiv = parameter_value(psi);
     // D is increasing above p_min (p_min = 0 for psi < 1; D'(p_min) = 0 for psi > 1).
     const double c = (kmv - k1v) / std::pow(dmv, psiv);
     const double p_min = psiv > 1.0 ? std::pow(k1v * (psiv - 1.0) / c, 1.0 / psiv) : 0.0;
@@ -228,35 +247,40 @@ struct LudingPlasticNormal {
     if (form == PlasticForm::luding2008) {
       // Luding 2008 Eq. 7: k2 = k1 + (k2max - k1) (delta_max / delta_max*)^psi, capped at k2max;
       // delta_0 = (1 - k1/k2) delta_max; f = k2 (delta - delta_0) below delta_max, k1 delta above.
-      if (delta > s.max_overlap) s.max_overlap = delta;
+      s.max_overlap = choose(delta > s.max_overlap, delta, s.max_overlap);
       using std::pow;
-      const T ratio = min_of(s.max_overlap / delta_max, T(1.0));
-      const T k2 = value_of(psi) == 0.0 ? k_max : k1 + (k_max - k1) * pow(ratio, psi);
+      const T ratio = min_of(T(s.max_overlap / delta_max), T(1.0));
+      const T k2 = all_lanes(psi == 0.0) ? k_max : T(k1 + (k_max - k1) * pow(ratio, psi));
       s.plastic_overlap = (1.0 - k1 / k2) * s.max_overlap;
-      return delta > s.plastic_overlap ? k2 * (delta - s.plastic_overlap) : T(0.0);
+      return choose(delta > s.plastic_overlap, T(k2 * (delta - s.plastic_overlap)), T(0.0));
     }
     // Chapter Eq. 8, first case: new plastic deformation on the loading branch.
-    if (value_of(s.plastic_overlap) < value_of(delta_max)) {
-      const double updated =
+    const auto below_plateau = s.plastic_overlap < delta_max;
+    if (any_lane(below_plateau)) {
+      const auto updated =
           plastic_overlap_on_loading(value_of(delta), value_of(s.plastic_overlap));
-      if (updated > value_of(s.plastic_overlap)) {
-        if (updated >= value_of(delta_max)) {
-          s.plastic_overlap = delta_max;
-        } else if (value_of(psi) == 1.0) {
-          s.plastic_overlap = delta - k1 * delta_max / (k_max - k1);
+      const auto grows = below_plateau && updated > value_of(s.plastic_overlap);
+      if (any_lane(grows)) {
+        T next;
+        if (all_lanes(psi == 1.0)) {
+          next = delta - k1 * delta_max / (k_max - k1);
         } else {
           // One Newton step in T carries the derivatives of the root (implicit function theorem).
           const T p(updated);
-          s.plastic_overlap = p - (loading_overlap(p, k1, k_max, delta_max, psi) - delta) /
-                                      loading_overlap_slope(p, k1, k_max, delta_max, psi);
+          next = p - (loading_overlap(p, k1, k_max, delta_max, psi) - delta) /
+                         loading_overlap_slope(p, k1, k_max, delta_max, psi);
         }
+        next = choose(updated >= value_of(delta_max), delta_max, next);
+        s.plastic_overlap = choose(grows, next, s.plastic_overlap);
       }
     }
     // Chapter Eq. 8, second case: below delta_p the plastic overlap follows delta down.
-    if (delta < s.plastic_overlap) s.plastic_overlap = max_of(delta, T(0.0));
-    return delta > s.plastic_overlap
-               ? unloading_stiffness(s.plastic_overlap) * (delta - s.plastic_overlap)
-               : T(0.0);
+    s.plastic_overlap =
+        choose(delta < s.plastic_overlap, max_of(delta, T(0.0)), s.plastic_overlap);
+    const auto loaded = delta > s.plastic_overlap;
+    if (!any_lane(loaded)) return T(0.0);
+    return choose(loaded, T(unloading_stiffness(s.plastic_overlap) * (delta - s.plastic_overlap)),
+                  T(0.0));
   }
   T damping_coefficient(const ContactGeometry<T>&) const { return damping; }
   double collision_time(double effective_mass, double, double) const;

@@ -77,7 +77,7 @@ struct LinearTorque {
                  const T& normal_load, Vec3<T>& spring) const {
     const T arm = torque_length(lambda, g);
     // Eq. 11b: |M| <= mu lambda (f^n + f_a)  <=>  |f| <= mu (f^n + f_a).
-    bool yielded = false;
+    MaskOf<T> yielded = false;
     const Vec3<T> pseudo_force =
         spring_dashpot_with_yield(stiffness, damping, T(mu * normal_load), velocity, increment, spring,
                                   yielded);

@@ -9,6 +9,8 @@
 #include <Eigen/Core>
 #include <Eigen/Geometry>
 #include <cmath>
+#include <type_traits>
+#include <utility>
 
 // Sanitizer builds (CMake's CONTACTCAL_SANITIZE defines CONTACTCAL_SANITIZED; any ASan build
 // counts too) are for finding faults, not speed; dem/src/bed.cpp keys on this as well.
@@ -38,31 +40,71 @@ struct ScalarTraits {
   static double value(const T& x) { return static_cast<double>(x); }
 };
 
+// The plain value of x: a double for double and ceres::Jet; for a Pack (pack.h, several contacts
+// side by side) the pack itself, whose comparisons give a lane mask, not a bool.
 template <class T>
-double value_of(const T& x) {
+auto value_of(const T& x) {
   return ScalarTraits<T>::value(x);
 }
 
 template <class T>
 using Vec3 = Eigen::Matrix<T, 3, 1>;
 
+// What comparing two T gives: bool for double and ceres::Jet, a lane mask for a Pack. The laws
+// branch through any_lane / all_lanes and blend with choose, so that one body of code serves one
+// contact (where these are a plain `if` and `?:`) and a pack of contacts evaluated side by side.
 template <class T>
-T max_of(const T& a, const T& b) {
-  return a < b ? b : a;
+using MaskOf = decltype(std::declval<const T&>() < std::declval<const T&>());
+
+// Whether T holds several contacts (a Pack) rather than one.
+template <class T>
+inline constexpr bool is_pack = !std::is_same_v<MaskOf<T>, bool>;
+
+CONTACTCAL_INLINE bool any_lane(bool m) { return m; }
+CONTACTCAL_INLINE bool all_lanes(bool m) { return m; }
+// m ? if_true : if_false, both already evaluated (for a pack: lane by lane).
+template <class V>
+CONTACTCAL_INLINE V choose(bool m, const V& if_true, const V& if_false) {
+  return m ? if_true : if_false;
+}
+// Component by component: `m ? a : b` on two vectors selects an address, which makes GCC keep
+// both in memory (in the spring rotation: 40 M more instructions in the linear bed's benchmark).
+template <class T>
+CONTACTCAL_INLINE Vec3<T> choose(bool m, const Vec3<T>& if_true, const Vec3<T>& if_false) {
+  return Vec3<T>(m ? if_true.x() : if_false.x(), m ? if_true.y() : if_false.y(),
+                 m ? if_true.z() : if_false.z());
+}
+
+// A parameter's value as a double (for a pack, whose lanes hold the same parameter: lane 0).
+template <class T>
+double parameter_value(const T& x) {
+  return value_of(x);
+}
+
+// f applied to plain values: f(x...) for doubles (a Pack applies it lane by lane).
+template <class F, class... Doubles>
+CONTACTCAL_INLINE double lane_by_lane(F&& f, double first, Doubles... rest) {
+  return f(first, rest...);
 }
 
 template <class T>
-T min_of(const T& a, const T& b) {
-  return b < a ? b : a;
+CONTACTCAL_INLINE T max_of(const T& a, const T& b) {
+  return choose(a < b, b, a);
+}
+
+template <class T>
+CONTACTCAL_INLINE T min_of(const T& a, const T& b) {
+  return choose(b < a, b, a);
 }
 
 // |v| that stays differentiable at v = 0 (returns 0 there instead of the NaN derivative of sqrt).
 template <class T>
-T safe_norm(const Vec3<T>& v) {
+CONTACTCAL_INLINE T safe_norm(const Vec3<T>& v) {
   using std::sqrt;
   const T squared = v.squaredNorm();
-  if (!(value_of(squared) > 0.0)) return T(0.0);
-  return sqrt(squared);
+  const auto positive = squared > 0.0;
+  if (!any_lane(positive)) return T(0.0);
+  return choose(positive, T(sqrt(squared)), T(0.0));
 }
 
 }  // namespace contactcal

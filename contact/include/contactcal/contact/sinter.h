@@ -17,12 +17,14 @@ template <class T>
 T sinter_rate(const ContactGeometry<T>& g, const T& repulsion, const T& pull_off, const T& tau,
               const T& exponent) {
   using std::pow;
-  if (!(g.overlap > 0.0) || !(repulsion > 0.0) || !(pull_off > 0.0)) return T(0.0);
+  const auto sintering = g.overlap > 0.0 && repulsion > 0.0 && pull_off > 0.0;
+  if (!any_lane(sintering)) return T(0.0);
   const T neck = g.neck_radius();
   // Eq. 13
   const T rate = repulsion * g.harmonic_mean_radius / (exponent * pull_off * tau);
-  if (value_of(exponent) == 1.0) return rate;
-  return rate * pow(g.harmonic_mean_radius / neck, exponent - 1.0);
+  if (all_lanes(exponent == 1.0)) return choose(sintering, rate, T(0.0));
+  return choose(sintering, T(rate * pow(T(g.harmonic_mean_radius / neck), T(exponent - 1.0))),
+                T(0.0));
 }
 
 template <class T>

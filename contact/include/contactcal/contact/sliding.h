@@ -22,30 +22,33 @@ namespace contactcal {
 // cut force implies, xi = -(f + gamma v^l) / k. The dashpot sees `velocity`, the velocity at the
 // end of the step.
 template <class T>
-CONTACTCAL_INLINE Vec3<T> spring_dashpot_with_yield(const T& stiffness, const T& damping, const T& limit,
-                                  const Vec3<T>& velocity, const Vec3<T>& increment,
-                                  Vec3<T>& spring, bool& yielded) {
+CONTACTCAL_INLINE Vec3<T> spring_dashpot_with_yield(const T& stiffness, const T& damping,
+                                                     const T& limit, const Vec3<T>& velocity,
+                                                     const Vec3<T>& increment, Vec3<T>& spring,
+                                                     MaskOf<T>& yielded) {
   spring += increment;
   Vec3<T> force = -stiffness * spring - damping * velocity;
   // Compare squares first: the square root is only needed when the contact yields.
   const T magnitude_squared = force.squaredNorm();
-  yielded = magnitude_squared > limit * limit;
-  if (yielded) {
-    using std::sqrt;
-    if (stiffness > 0.0) {
-      // With s = limit / |f|: f' = s f and xi' = -(f' + gamma v) / k = s xi - (1 - s) (gamma / k) v.
-      // One division serves both: 1 / (|f| k) gives s = limit k / (|f| k) and 1 / k = |f| / (|f| k).
-      const T magnitude = sqrt(magnitude_squared);
-      const T inverse = 1.0 / (magnitude * stiffness);
-      const T scale = limit * stiffness * inverse;
-      force *= scale;
-      spring = scale * spring - ((1.0 - scale) * damping * magnitude * inverse) * velocity;
-    } else {
-      force *= limit / sqrt(magnitude_squared);
-      spring.setZero();
-    }
+  // A local copy: `yielded` lives in the history, which Eigen's packet stores may alias.
+  const MaskOf<T> yields = magnitude_squared > limit * limit;
+  yielded = yields;
+  if (!any_lane(yields)) return force;
+  using std::sqrt;
+  const T magnitude = sqrt(magnitude_squared);
+  // With s = limit / |f|: f' = s f and xi' = -(f' + gamma v) / k = s xi - (1 - s) (gamma / k) v.
+  // One division serves both: 1 / (|f| k) gives s = limit k / (|f| k) and 1 / k = |f| / (|f| k).
+  const T inverse = 1.0 / (magnitude * stiffness);
+  T scale = limit * stiffness * inverse;
+  Vec3<T> cut_spring = scale * spring - ((1.0 - scale) * damping * magnitude * inverse) * velocity;
+  const auto stiff = stiffness > 0.0;
+  if (!all_lanes(stiff)) {
+    // Without a spring (k = 0) the force is the cut dashpot alone and the spring stays at zero.
+    scale = choose(stiff, scale, T(limit / magnitude));
+    cut_spring = choose(stiff, cut_spring, Vec3<T>(Vec3<T>::Zero()));
   }
-  return force;
+  spring = choose(yields, cut_spring, spring);
+  return choose(yields, Vec3<T>(scale * force), force);
 }
 
 // Frictionless contact: no lateral force.

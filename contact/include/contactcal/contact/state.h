@@ -20,20 +20,25 @@ struct ContactState {
   // reversal of the loading direction (Thornton, Cummins & Cleary 2013).
   Vec3<T> tangential_force = Vec3<T>::Zero();
   Vec3<T> reversal_force = Vec3<T>::Zero();
-  bool virgin_tangential_loading = true;
-  bool sliding_yielded = false;
-  bool in_contact = false;  // inside the interaction range at the last evaluation
+  // bool for one contact, a lane mask for a pack of contacts (pack.h).
+  MaskOf<T> virgin_tangential_loading = true;
+  MaskOf<T> sliding_yielded = false;
+  MaskOf<T> in_contact = false;  // inside the interaction range at the last evaluation
 
-  // Springs restart at zero when a contact closes again (chapter, after Eq. 5).
-  void reset_springs() {
-    sliding_spring.setZero();
-    rolling_spring.setZero();
-    torsion_spring.setZero();
-    tangential_force.setZero();
-    reversal_force.setZero();
-    virgin_tangential_loading = true;
-    sliding_yielded = false;
+  // Springs restart at zero when a contact closes again (chapter, after Eq. 5): in the contacts
+  // (lanes) where `closing` holds.
+  CONTACTCAL_INLINE void reset_springs_where(const MaskOf<T>& closing) {
+    if (!any_lane(closing)) return;
+    const Vec3<T> zero = Vec3<T>::Zero();
+    sliding_spring = choose(closing, zero, sliding_spring);
+    rolling_spring = choose(closing, zero, rolling_spring);
+    torsion_spring = choose(closing, zero, torsion_spring);
+    tangential_force = choose(closing, zero, tangential_force);
+    reversal_force = choose(closing, zero, reversal_force);
+    virgin_tangential_loading = choose(closing, MaskOf<T>(true), virgin_tangential_loading);
+    sliding_yielded = choose(closing, MaskOf<T>(false), sliding_yielded);
   }
+  void reset_springs() { reset_springs_where(MaskOf<T>(true)); }
 };
 
 }  // namespace contactcal

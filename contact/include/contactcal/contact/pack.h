@@ -1,0 +1,214 @@
+// Pack: kPackLanes contacts side by side, one double each, for evaluating the contact laws of a
+// force loop several contacts per instruction (SIMD) with the same code that evaluates one.
+//
+// The laws are templates on the scalar type; with T = Pack every arithmetic operation acts on all
+// lanes at once, and every comparison gives a PackMask. The laws never branch on a comparison's
+// bool: they test any_lane / all_lanes and blend the lanes with choose (scalar.h), which for one
+// contact are a plain `if` and `?:`. Parameters are broadcast (every lane holds the same value),
+// so a branch on a parameter, all_lanes(psi == 1.0), is taken by all lanes or none.
+//
+// Each lane is computed with the operations, and in the order, of the one-contact evaluation,
+// except where Eigen sums a 3-vector's products in another order (its vectorised reduction for
+// double); tests/pack_test.cpp measures how far a pack lane and the one-contact law differ.
+#pragma once
+
+#include <cmath>
+#include <cstdint>
+#include <immintrin.h>
+#include <utility>
+
+#include "contactcal/contact/scalar.h"
+
+namespace contactcal {
+
+// One AVX-512 register of doubles where the build targets it, else one AVX register (which a
+// build for baseline x86-64 splits into two SSE2 halves).
+#if defined(__AVX512F__)
+inline constexpr int kPackLanes = 8;
+#else
+inline constexpr int kPackLanes = 4;
+#endif
+
+struct PackMask {
+  typedef std::int64_t Bits __attribute__((vector_size(8 * kPackLanes), aligned(16)));
+  Bits bits;  // all ones (true) or zero (false) per lane
+
+  PackMask() = default;
+  CONTACTCAL_INLINE PackMask(bool b) : bits{} { bits -= static_cast<std::int64_t>(b); }
+  CONTACTCAL_INLINE explicit PackMask(Bits b) : bits(b) {}
+  CONTACTCAL_INLINE bool lane(int i) const { return bits[i] != 0; }
+
+  friend CONTACTCAL_INLINE PackMask operator&&(PackMask a, PackMask b) {
+    return PackMask(a.bits & b.bits);
+  }
+  friend CONTACTCAL_INLINE PackMask operator||(PackMask a, PackMask b) {
+    return PackMask(a.bits | b.bits);
+  }
+  friend CONTACTCAL_INLINE PackMask operator!(PackMask a) { return PackMask(~a.bits); }
+};
+
+struct Pack {
+  // Aligned as an SSE register: Eigen aligns its fixed-size arrays to 16 bytes, which clang
+  // refuses for a type that asks for more.
+  typedef double Lanes __attribute__((vector_size(8 * kPackLanes), aligned(16)));
+  Lanes v;
+
+  // Value-initialised (T x{}) to zero, as a double.
+  Pack() = default;
+  // Broadcast: a double (a parameter, a constant of a formula) in every lane.
+  CONTACTCAL_INLINE Pack(double x) : v{} { v += x; }
+  CONTACTCAL_INLINE explicit Pack(Lanes lanes) : v(lanes) {}
+  CONTACTCAL_INLINE double lane(int i) const { return v[i]; }
+  CONTACTCAL_INLINE void set_lane(int i, double x) { v[i] = x; }
+
+  CONTACTCAL_INLINE Pack operator-() const { return Pack(-v); }
+  CONTACTCAL_INLINE Pack& operator+=(const Pack& b) { v += b.v; return *this; }
+  CONTACTCAL_INLINE Pack& operator-=(const Pack& b) { v -= b.v; return *this; }
+  CONTACTCAL_INLINE Pack& operator*=(const Pack& b) { v *= b.v; return *this; }
+  CONTACTCAL_INLINE Pack& operator/=(const Pack& b) { v /= b.v; return *this; }
+
+  friend CONTACTCAL_INLINE Pack operator+(const Pack& a, const Pack& b) { return Pack(a.v + b.v); }
+  friend CONTACTCAL_INLINE Pack operator-(const Pack& a, const Pack& b) { return Pack(a.v - b.v); }
+  friend CONTACTCAL_INLINE Pack operator*(const Pack& a, const Pack& b) { return Pack(a.v * b.v); }
+  friend CONTACTCAL_INLINE Pack operator/(const Pack& a, const Pack& b) { return Pack(a.v / b.v); }
+
+  friend CONTACTCAL_INLINE PackMask operator<(const Pack& a, const Pack& b) {
+    return PackMask(a.v < b.v);
+  }
+  friend CONTACTCAL_INLINE PackMask operator>(const Pack& a, const Pack& b) {
+    return PackMask(a.v > b.v);
+  }
+  friend CONTACTCAL_INLINE PackMask operator<=(const Pack& a, const Pack& b) {
+    return PackMask(a.v <= b.v);
+  }
+  friend CONTACTCAL_INLINE PackMask operator>=(const Pack& a, const Pack& b) {
+    return PackMask(a.v >= b.v);
+  }
+  friend CONTACTCAL_INLINE PackMask operator==(const Pack& a, const Pack& b) {
+    return PackMask(a.v == b.v);
+  }
+  friend CONTACTCAL_INLINE PackMask operator!=(const Pack& a, const Pack& b) {
+    return PackMask(a.v != b.v);
+  }
+};
+
+}  // namespace contactcal
+
+namespace Eigen {
+
+template <>
+struct NumTraits<contactcal::Pack> : GenericNumTraits<double> {
+  using Real = contactcal::Pack;
+  using NonInteger = contactcal::Pack;
+  using Nested = contactcal::Pack;
+  using Literal = contactcal::Pack;
+  enum {
+    IsComplex = 0,
+    IsInteger = 0,
+    IsSigned = 1,
+    RequireInitialization = 0,
+    ReadCost = 1,
+    AddCost = 1,
+    MulCost = 1
+  };
+};
+
+template <class BinaryOp>
+struct ScalarBinaryOpTraits<contactcal::Pack, double, BinaryOp> {
+  using ReturnType = contactcal::Pack;
+};
+template <class BinaryOp>
+struct ScalarBinaryOpTraits<double, contactcal::Pack, BinaryOp> {
+  using ReturnType = contactcal::Pack;
+};
+
+}  // namespace Eigen
+
+namespace contactcal {
+
+template <>
+struct ScalarTraits<Pack> {
+  static Pack value(const Pack& x) { return x; }
+};
+
+// The pack of f(0), ..., f(kPackLanes - 1), built in registers (setting lanes one at a time
+// goes through memory, and the pack's first read of it then waits on the stores).
+template <class F>
+CONTACTCAL_INLINE Pack pack_of(F&& f) {
+  return [&]<int... Lane>(std::integer_sequence<int, Lane...>) {
+    return Pack(Pack::Lanes{f(Lane)...});
+  }(std::make_integer_sequence<int, kPackLanes>());
+}
+template <class F>
+CONTACTCAL_INLINE PackMask mask_of(F&& f) {
+  return [&]<int... Lane>(std::integer_sequence<int, Lane...>) {
+    return PackMask(PackMask::Bits{-static_cast<std::int64_t>(static_cast<bool>(f(Lane)))...});
+  }(std::make_integer_sequence<int, kPackLanes>());
+}
+
+// Parameters are broadcast: every lane holds the same value.
+inline double parameter_value(const Pack& x) { return x.lane(0); }
+
+template <class F>
+Pack lane_by_lane(F&& f, const Pack& a, const Pack& b) {
+  Pack r;
+  for (int i = 0; i < kPackLanes; ++i) r.set_lane(i, f(a.lane(i), b.lane(i)));
+  return r;
+}
+
+// The lanes' sign bits in one integer (vmovmskpd), bit i for lane i.
+CONTACTCAL_INLINE int lane_bits(PackMask m) {
+#if defined(__AVX512F__)
+  return _mm512_movepi64_mask(reinterpret_cast<__m512i>(m.bits));
+#elif defined(__AVX__)
+  return _mm256_movemask_pd(reinterpret_cast<__m256d>(m.bits));
+#else
+  int bits = 0;
+  for (int i = 0; i < kPackLanes; i += 2)
+    bits |= _mm_movemask_pd(reinterpret_cast<__m128d>(__m128i{m.bits[i], m.bits[i + 1]})) << i;
+  return bits;
+#endif
+}
+CONTACTCAL_INLINE bool any_lane(PackMask m) { return lane_bits(m) != 0; }
+CONTACTCAL_INLINE bool all_lanes(PackMask m) { return lane_bits(m) == (1 << kPackLanes) - 1; }
+
+CONTACTCAL_INLINE Pack choose(PackMask m, const Pack& if_true, const Pack& if_false) {
+  return Pack(m.bits ? if_true.v : if_false.v);
+}
+CONTACTCAL_INLINE PackMask choose(PackMask m, PackMask if_true, PackMask if_false) {
+  return PackMask(m.bits ? if_true.bits : if_false.bits);
+}
+CONTACTCAL_INLINE Vec3<Pack> choose(PackMask m, const Vec3<Pack>& if_true,
+                                    const Vec3<Pack>& if_false) {
+  return Vec3<Pack>(choose(m, if_true.x(), if_false.x()), choose(m, if_true.y(), if_false.y()),
+                    choose(m, if_true.z(), if_false.z()));
+}
+
+// The packed square root: correctly rounded in each lane, as std::sqrt is (IEEE 754).
+CONTACTCAL_INLINE Pack sqrt(const Pack& x) {
+#if defined(__AVX512F__)
+  return Pack(_mm512_sqrt_pd(x.v));
+#elif defined(__AVX__)
+  return Pack(_mm256_sqrt_pd(x.v));
+#else
+  Pack r;
+  for (int i = 0; i < kPackLanes; i += 2) {
+    const __m128d root = _mm_sqrt_pd(__m128d{x.v[i], x.v[i + 1]});
+    r.v[i] = root[0];
+    r.v[i + 1] = root[1];
+  }
+  return r;
+#endif
+}
+inline Pack pow(const Pack& x, const Pack& y) {
+  Pack r;
+  for (int i = 0; i < kPackLanes; ++i) r.v[i] = std::pow(x.v[i], y.v[i]);
+  return r;
+}
+inline Pack cbrt(const Pack& x) {
+  Pack r;
+  for (int i = 0; i < kPackLanes; ++i) r.v[i] = std::cbrt(x.v[i]);
+  return r;
+}
+
+}  // namespace contactcal

@@ -1,0 +1,116 @@
+// A compiled contact law (ContactModel::with_fixed_slots) on packs of kPackLanes contacts, and
+// the moves of contact data between one contact's layout and a pack's lanes.
+//
+//   model.with_fixed_slots([&](const auto& law) {
+//     const auto packed = packed_law(law);   // the same sub-models, parameters in every lane
+//     ContactState<Pack> s = gather_states(states);                 // four histories
+//     auto f = packed(g, k, s, dt, temperature, &moved);            // evaluate_contact on packs
+//     scatter_states(s, states);
+//   });
+//
+// The evaluation is evaluate_contact itself (contact_model.h), with T = Pack: one law, one body.
+#pragma once
+
+#include <array>
+
+#include "contactcal/contact/contact_model.h"
+#include "contactcal/contact/pack.h"
+
+namespace contactcal {
+
+// The law of a FixedSlotLaw<double, ...> on packs.
+template <class Normal, class Adhesion, class Sliding, class Rolling, class Torsion, class Sinter>
+auto packed_law(const FixedSlotLaw<double, Normal, Adhesion, Sliding, Rolling, Torsion, Sinter>& law) {
+  return FixedSlotLaw<Pack, typename Normal::template Rebind<Pack>,
+                      typename Adhesion::template Rebind<Pack>,
+                      typename Sliding::template Rebind<Pack>,
+                      typename Rolling::template Rebind<Pack>,
+                      typename Torsion::template Rebind<Pack>,
+                      typename Sinter::template Rebind<Pack>>{
+      cast_model<Pack>(law.normal),  cast_model<Pack>(law.adhesion), cast_model<Pack>(law.sliding),
+      cast_model<Pack>(law.rolling), cast_model<Pack>(law.torsion),  cast_model<Pack>(law.sinter)};
+}
+
+// Whether packed_law applies: the law's sub-models are fixed (not the run-time slots).
+template <class Law>
+inline constexpr bool has_packed_form = false;
+template <class Normal, class Adhesion, class Sliding, class Rolling, class Torsion, class Sinter>
+inline constexpr bool
+    has_packed_form<FixedSlotLaw<double, Normal, Adhesion, Sliding, Rolling, Torsion, Sinter>> =
+        !detail::is_slot_variant<Normal>;
+
+// The pack vector of f(0), ..., f(kPackLanes - 1), each a Vec3<double>.
+template <class F>
+CONTACTCAL_INLINE Vec3<Pack> vector_pack_of(F&& f) {
+  return Vec3<Pack>(pack_of([&](int lane) { return f(lane).x(); }),
+                    pack_of([&](int lane) { return f(lane).y(); }),
+                    pack_of([&](int lane) { return f(lane).z(); }));
+}
+CONTACTCAL_INLINE Vec3<double> lane_of(const Vec3<Pack>& v, int lane) {
+  return Vec3<double>(v.x().lane(lane), v.y().lane(lane), v.z().lane(lane));
+}
+
+// Which history fields a compiled law reads or changes. The others it leaves at their initial
+// values, which a contact's reset also restores: the rolling and torsion springs without those
+// slots, the plastic overlap under the linear normal law without sintering (nothing makes it
+// non-zero), the largest overlap but under the plastic law (its Luding 2008 form), and the
+// Mindlin-Deresiewicz force history (not among the compiled sliding laws).
+template <class Law>
+struct HistoryFields;
+template <class Normal, class Adhesion, class Sliding, class Rolling, class Torsion, class Sinter>
+struct HistoryFields<FixedSlotLaw<double, Normal, Adhesion, Sliding, Rolling, Torsion, Sinter>> {
+  static constexpr bool plastic =
+      !(std::is_same_v<Normal, LinearNormal<double>> && std::is_same_v<Sinter, NoSinter<double>>);
+  static constexpr bool largest_overlap = std::is_same_v<Normal, LudingPlasticNormal<double>>;
+  static constexpr bool rolling = !std::is_same_v<Rolling, NoTorque<double>>;
+  static constexpr bool torsion = !std::is_same_v<Torsion, NoTorque<double>>;
+  static constexpr bool tangential_force =
+      std::is_same_v<Sliding, MindlinDeresiewiczSliding<double>>;
+};
+
+// The histories of kPackLanes contacts, states[lane], as one pack history, and back: the fields
+// `Law` uses (HistoryFields); the pack holds the initial values of the others.
+template <class Law, class States>
+CONTACTCAL_INLINE ContactState<Pack> gather_states(const States& states) {
+  using Fields = HistoryFields<Law>;
+  ContactState<Pack> s;
+  if constexpr (Fields::plastic)
+    s.plastic_overlap = pack_of([&](int lane) { return states[lane]->plastic_overlap; });
+  if constexpr (Fields::largest_overlap)
+    s.max_overlap = pack_of([&](int lane) { return states[lane]->max_overlap; });
+  s.sliding_spring = vector_pack_of([&](int lane) { return states[lane]->sliding_spring; });
+  if constexpr (Fields::rolling)
+    s.rolling_spring = vector_pack_of([&](int lane) { return states[lane]->rolling_spring; });
+  if constexpr (Fields::torsion)
+    s.torsion_spring = vector_pack_of([&](int lane) { return states[lane]->torsion_spring; });
+  if constexpr (Fields::tangential_force) {
+    s.tangential_force = vector_pack_of([&](int lane) { return states[lane]->tangential_force; });
+    s.reversal_force = vector_pack_of([&](int lane) { return states[lane]->reversal_force; });
+    s.virgin_tangential_loading =
+        mask_of([&](int lane) { return states[lane]->virgin_tangential_loading; });
+  }
+  s.sliding_yielded = mask_of([&](int lane) { return states[lane]->sliding_yielded; });
+  s.in_contact = mask_of([&](int lane) { return states[lane]->in_contact; });
+  return s;
+}
+template <class Law, class States>
+CONTACTCAL_INLINE void scatter_states(const ContactState<Pack>& s, const States& states) {
+  using Fields = HistoryFields<Law>;
+  for (int lane = 0; lane < kPackLanes; ++lane) {
+    ContactState<double>& one = *states[lane];
+    if constexpr (Fields::plastic) one.plastic_overlap = s.plastic_overlap.lane(lane);
+    if constexpr (Fields::largest_overlap) one.max_overlap = s.max_overlap.lane(lane);
+    one.sliding_spring = lane_of(s.sliding_spring, lane);
+    if constexpr (Fields::rolling) one.rolling_spring = lane_of(s.rolling_spring, lane);
+    if constexpr (Fields::torsion) one.torsion_spring = lane_of(s.torsion_spring, lane);
+    if constexpr (Fields::tangential_force) {
+      one.tangential_force = lane_of(s.tangential_force, lane);
+      one.reversal_force = lane_of(s.reversal_force, lane);
+      one.virgin_tangential_loading = s.virgin_tangential_loading.lane(lane);
+    }
+    one.sliding_yielded = s.sliding_yielded.lane(lane);
+    one.in_contact = s.in_contact.lane(lane);
+  }
+}
+
+}  // namespace contactcal

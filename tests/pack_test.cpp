@@ -1,0 +1,155 @@
+// The contact law on packs of contacts (pack.h, packed_law.h) against the same law one contact at
+// a time: the pack is evaluate_contact with T = Pack, so each lane must give that contact's numbers.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <iostream>
+#include <map>
+#include <string>
+
+#include "contactcal/contact/packed_law.h"
+
+namespace contactcal {
+namespace {
+
+using V = Vec3<double>;
+
+ContactModel<double> chapter_law(double psi) {
+  ContactModel<double> m;
+  m.normal = LudingPlasticNormal<double>{1e3, 1e4, 1e-7, psi, 1e-6, PlasticForm::chapter};
+  m.adhesion = LinearReversibleAdhesion<double>{3e-6, 1e3};
+  m.sliding = LinearSliding<double>{2219.0, 1e-6, 0.23};
+  m.rolling = LinearRolling<double>{500.0, 1e-7, 7.9e-4, LengthScale::radius};
+  m.torsion = LinearTorsion<double>{500.0, 1e-7, 5.6e-3, LengthScale::contact_radius};
+  m.sinter = PowerLawSinter<double>{1e-3, 1.0};
+  m.resolve(Material{}, Material{});
+  return m;
+}
+
+ContactModel<double> linear_law() {
+  ContactModel<double> m;
+  m.normal = LinearNormal<double>{1e3, 1e-6};
+  m.sliding = LinearSliding<double>{2219.0, 1e-6, 0.23};
+  m.resolve(Material{}, Material{});
+  return m;
+}
+
+// Four contacts that each go through approach, loading past yield (and the plateau), sliding
+// past Coulomb, rolling and twisting as the normal turns, unloading into the adhesive tail and
+// out of range, at different phases, so that a pack holds lanes in every regime at once.
+struct Motion {
+  double radius = 8.5e-6, mass = 1e-11;
+  V centre(int lane, int step) const {
+    const double t = 1e-3 * step, phase = 1.7 * lane;
+    // Centre distance swings from 2r - 0.5 um (deep overlap) to 2r + 0.1 um (out of range).
+    const double distance = 2 * radius - 0.2e-6 + 0.3e-6 * std::cos(3.0 * t + phase);
+    const double tilt = 0.3 * std::sin(2.0 * t + lane), turn = 0.5 * t + lane;
+    return distance * V(std::sin(tilt) * std::cos(turn), std::sin(tilt) * std::sin(turn),
+                        std::cos(tilt));
+  }
+  V velocity(int lane, int step) const { return (centre(lane, step + 1) - centre(lane, step)) / 1e-6; }
+  V spin(int lane, int step) const {
+    return V(30.0 * std::sin(0.01 * step + lane), -20.0, 50.0 * std::cos(0.02 * step));
+  }
+};
+
+// Compares lane by lane; returns the largest difference over every force, torque and history
+// field, relative to that field's largest magnitude over the run.
+template <class Law>
+double largest_lane_difference(const Law& law, int steps, int* lanes_out_of_range) {
+  const auto packed = packed_law(law);
+  const Motion motion;
+  std::array<ContactState<double>, kPackLanes> one{};
+  ContactState<Pack> pack;
+  std::map<std::string, std::pair<double, double>> fields;  // largest difference, magnitude
+  auto compare = [&](const std::string& name, double a, double b) {
+    auto& [difference, magnitude] = fields[name];
+    difference = std::max(difference, std::abs(a - b));
+    magnitude = std::max(magnitude, std::abs(b));
+  };
+  auto compare3 = [&](const std::string& name, const V& a, const V& b) {
+    for (int i = 0; i < 3; ++i) compare(name, a[i], b[i]);
+  };
+  *lanes_out_of_range = 0;
+  const double dt = 1e-6;
+  for (int step = 0; step < steps; ++step) {
+    const auto centre = vector_pack_of([&](int lane) { return motion.centre(lane, step); });
+    const auto velocity = vector_pack_of([&](int lane) { return motion.velocity(lane, step); });
+    const auto spin = vector_pack_of([&](int lane) { return motion.spin(lane, step); });
+    std::array<ContactForces<double>, kPackLanes> expected;
+    for (int lane = 0; lane < kPackLanes; ++lane) {
+      const V c = motion.centre(lane, step), v = motion.velocity(lane, step),
+              w = motion.spin(lane, step);
+      const auto g = sphere_sphere_geometry<double>(c, motion.radius, motion.mass, V::Zero(),
+                                                    motion.radius, motion.mass);
+      const auto k = law.kinematics(g, v, w, V::Zero(), V::Zero());
+      expected[lane] = law(g, k, one[lane], dt, 293.15, nullptr);
+    }
+    const Pack radius(motion.radius), mass(motion.mass);
+    const Vec3<Pack> origin = Vec3<Pack>::Zero();
+    const auto g = sphere_sphere_geometry<Pack>(centre, radius, mass, origin, radius, mass);
+    const auto k = packed.kinematics(g, velocity, spin, origin, origin);
+    const auto f = packed(g, k, pack, dt, 293.15, nullptr);
+    for (int lane = 0; lane < kPackLanes; ++lane) {
+      const auto& e = expected[lane];
+      EXPECT_EQ(f.active.lane(lane), e.active) << "step " << step << " lane " << lane;
+      EXPECT_EQ(pack.in_contact.lane(lane), one[lane].in_contact);
+      EXPECT_EQ(pack.sliding_yielded.lane(lane), one[lane].sliding_yielded);
+      if (!e.active) ++*lanes_out_of_range;
+      compare3("force_on_i", lane_of(f.force_on_i, lane), e.force_on_i);
+      compare3("torque_on_i", lane_of(f.torque_on_i, lane), e.torque_on_i);
+      compare3("torque_on_j", lane_of(f.torque_on_j, lane), e.torque_on_j);
+      compare("normal_load", f.normal_load.lane(lane), e.normal_load);
+      compare("sinter_rate", f.sinter_rate.lane(lane), e.sinter_rate);
+      compare("plastic_overlap", pack.plastic_overlap.lane(lane), one[lane].plastic_overlap);
+      compare3("sliding_spring", lane_of(pack.sliding_spring, lane), one[lane].sliding_spring);
+      compare3("rolling_spring", lane_of(pack.rolling_spring, lane), one[lane].rolling_spring);
+      compare3("torsion_spring", lane_of(pack.torsion_spring, lane), one[lane].torsion_spring);
+    }
+  }
+  double worst = 0.0;
+  for (const auto& [name, field] : fields) {
+    const auto [difference, magnitude] = field;
+    std::cout << name << ": " << difference << " of " << magnitude << "\n";
+    if (magnitude > 0) worst = std::max(worst, difference / magnitude);
+  }
+  return worst;
+}
+
+template <class F>
+void with_compiled_law(const ContactModel<double>& model, F&& f) {
+  ASSERT_TRUE(model.has_compiled_form());
+  model.with_fixed_slots([&](const auto& law) {
+    if constexpr (has_packed_form<std::decay_t<decltype(law)>>) f(law);
+  });
+}
+
+// Each lane is the one-contact law's arithmetic, operation for operation, apart from the order in
+// which Eigen sums a dot product's three terms (pack.h): round-off, 1e-12 of the field's scale
+// after 3000 steps of carried history, where a wrong branch in one lane would differ at order 1.
+TEST(Pack, FullChapterLawOnFourLanesEqualsItOneContactAtATime) {
+  for (double psi : {1.0, 0.5}) {
+    bool ran = false;
+    with_compiled_law(chapter_law(psi), [&](const auto& law) {
+      ran = true;
+      int out_of_range = 0;
+      EXPECT_LT(largest_lane_difference(law, 3000, &out_of_range), 1e-12) << "psi " << psi;
+      EXPECT_GT(out_of_range, 100) << "the run must take lanes out of range";
+    });
+    EXPECT_TRUE(ran);
+  }
+}
+
+TEST(Pack, LinearLawOnFourLanesEqualsItOneContactAtATime) {
+  bool ran = false;
+  with_compiled_law(linear_law(), [&](const auto& law) {
+    ran = true;
+    int out_of_range = 0;
+    EXPECT_LT(largest_lane_difference(law, 3000, &out_of_range), 1e-12);
+    EXPECT_GT(out_of_range, 100);
+  });
+  EXPECT_TRUE(ran);
+}
+
+}  // namespace
+}  // namespace contactcal

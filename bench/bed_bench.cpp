@@ -1,11 +1,14 @@
 // Bed benchmark (issue 5): particle-steps per second on a settled bed, for the chapter's 2178
 // particles and for 8x and 64x as many (tiled copies of the same bed, so the local structure and
 // the contacts per particle do not change), on 1 and 2 threads, with the linear spring-dashpot law
-// and with the full chapter law. With --lammps DIR it also writes the 2178-particle bed as a
+// with the chapter's bed law (plastic, adhesive, sintering) and with the full chapter law (the
+// same with rolling and torsion). With --lammps DIR it also writes the 2178-particle bed as a
 // LAMMPS data file and an input deck of the same linear physics (bench/bed_vs_lammps.sh runs it).
 //
 //   bed_bench SETTLED_RESTART [--settled-8x RESTART] [--lammps DIR] [--quick]
-//             [--only LAW:COPIES:THREADS]
+//             [--only LAW:COPIES:THREADS] [--one-contact-loop]
+// --one-contact-loop evaluates the pairs one at a time where the bed would take them in packs
+// (Bed::set_pair_packing), to measure what the packs gain.
 // --settled-8x gives a bed of 8 x 2178 particles deposited as such (bed_vs_lammps.sh makes it);
 // without it the 8x case is 2 x 2 copies stacked twice, whose upper half starts loose.
 #include <chrono>
@@ -34,6 +37,8 @@ ParameterSet linear_law() {
                                         "normal.damping=0.2057", "adhesion.model=none",
                                         "sinter.model=none"});
 }
+// The chapter's bed law as the bundled file has it: plastic, adhesive, sliding, sintering.
+ParameterSet chapter_law() { return read_parameter_file(kContact, {}); }
 // The full chapter law: plastic, adhesive, sliding, rolling, torsion, sintering.
 ParameterSet full_law() {
   return read_parameter_file(kContact, {"rolling.model=linear", "rolling.stiffness=87.8",
@@ -138,11 +143,11 @@ void write_lammps(const Bed& bed, const ParameterSet& law, const std::filesystem
 int main(int argc, char** argv) {
   if (argc < 2) {
     std::cerr << "usage: bed_bench SETTLED_RESTART [--settled-8x RESTART] [--lammps DIR] [--quick] "
-                 "[--only LAW:COPIES:THREADS]\n";
+                 "[--only LAW:COPIES:THREADS] [--one-contact-loop]\n";
     return 2;
   }
   std::filesystem::path lammps, settled_8x;
-  bool quick = false;
+  bool quick = false, one_contact_loop = false;
   std::string only;  // e.g. linear:1:1 (law:copies:threads), for perf stat of one case
   for (int a = 2; a < argc; ++a) {
     const std::string arg = argv[a];
@@ -150,6 +155,7 @@ int main(int argc, char** argv) {
     else if (arg == "--settled-8x" && a + 1 < argc) settled_8x = argv[++a];
     else if (arg == "--quick") quick = true;
     else if (arg == "--only" && a + 1 < argc) only = argv[++a];
+    else if (arg == "--one-contact-loop") one_contact_loop = true;
   }
   try {
     const BedRun settled = read_restart(argv[1]);
@@ -164,17 +170,21 @@ int main(int argc, char** argv) {
     };
     double linear_one_thread = 0.0;
     for (const Case& k : {Case{"linear", 1, 1}, Case{"linear", 2, 2}, Case{"linear", 8, 1},
-                          Case{"full", 1, 1}, Case{"full", 8, 1}}) {
+                          Case{"chapter", 1, 1}, Case{"full", 1, 1}, Case{"full", 8, 1}}) {
       for (int threads : {1, 2}) {
         const int copies = k.nx * k.nx * k.nz;
         if (!only.empty() && only != std::string(k.law) + ":" + std::to_string(copies) + ":" +
                                           std::to_string(threads))
           continue;
-        const ParameterSet law = std::string(k.law) == "linear" ? linear_law() : full_law();
+        const std::string name = k.law;
+        const ParameterSet law = name == "linear"    ? linear_law()
+                                 : name == "chapter" ? chapter_law()
+                                                     : full_law();
         // The deposited 8x bed when given: the same structure as the 1x one, unlike a stack.
         const bool deposited_8x = copies == 8 && !settled_8x.empty();
         Bed bed = deposited_8x ? tiled(read_restart(settled_8x).bed, law, 1, 1, threads)
                                : tiled(settled.bed, law, k.nx, k.nz, threads);
+        if (one_contact_loop) bed.set_pair_packing(false);
         const int steps = std::max(20, base_steps / copies);
         const Rate rate = measure(bed, steps);
         if (std::string(k.law) == "linear" && copies == 1 && threads == 1)

@@ -3,6 +3,11 @@ find_package(OpenMP REQUIRED)
 add_library(contactcal_dem src/bed.cpp src/stages.cpp)
 target_include_directories(contactcal_dem PUBLIC include)
 target_link_libraries(contactcal_dem PUBLIC contactcal_contact contactcal_data OpenMP::OpenMP_CXX)
+if(CONTACTCAL_PACK_OPTIONS)
+  # The pair loop on packs of contacts (top-level CMakeLists.txt, CONTACTCAL_AVX2).
+  set_source_files_properties(src/bed.cpp PROPERTIES COMPILE_OPTIONS "${CONTACTCAL_PACK_OPTIONS}"
+                              COMPILE_DEFINITIONS CONTACTCAL_PACKED_PAIR_LOOP)
+endif()
 if(CONTACTCAL_SANITIZE)
   # ASan poisons and unpoisons every Eigen temporary of the force loops as it leaves scope: the
   # bed ran 4x slower with that check (bed_bench --only linear:1:1: 0.17 against 0.66 M

@@ -62,10 +62,10 @@ double interpolate(const std::vector<double>& x, const std::vector<double>& y, d
 
 // A gas of `n` particles in a periodic box without walls or gravity, with random velocities of
 // zero sum: collisions with adhesion and friction, nothing from outside.
-Bed periodic_gas(std::size_t n, int threads) {
+Bed periodic_gas(std::size_t n, int threads, const std::vector<std::string>& overrides = {}) {
   BedConfig config = small_bed(static_cast<double>(n));
   config.threads = threads;
-  Bed bed(bed_contact(), config);
+  Bed bed(bed_contact(overrides), config);
   bed.insert_random();
   bed.set_walls(false);
   StagePhysics physics;  // adhesion on, no gravity, no drag
@@ -86,33 +86,71 @@ Bed periodic_gas(std::size_t n, int threads) {
   return bed;
 }
 
+// Rolling and torsion on: the laws the bed's pair loop takes in packs of contacts (Bed::
+// set_pair_packing), where the chapter's bed law is taken one contact at a time.
+const std::vector<std::string> kWithTorques = {
+    "rolling.model=linear", "rolling.stiffness=87.8", "rolling.mu=0.01",
+    "torsion.model=linear", "torsion.stiffness=87.8", "torsion.mu=0.01"};
+
 TEST(Bed, PeriodicBoxConservesMomentum) {
   // Every pair force acts equally and oppositely; the sum can only carry round-off. Issue: 1e-12
   // relative to the sum of |m v|.
-  Bed bed = periodic_gas(300, 1);
-  const Vec3<double> start = bed.momentum();
-  double scale = 0.0;
-  for (std::size_t p = 0; p < bed.particles().size(); ++p)
-    scale += bed.particles().mass[p] * bed.particles().velocity[p].norm();
-  for (int s = 0; s < 3000; ++s) bed.step();
-  EXPECT_GT(bed.coordination_number(), 0.0) << "no collisions: the test would prove nothing";
-  EXPECT_GT(bed.rebuilds(), 1u) << "no pair-list rebuild crossed";
-  EXPECT_LT((bed.momentum() - start).norm() / scale, 1e-12);
+  for (const auto& overrides : {std::vector<std::string>{}, kWithTorques}) {
+    Bed bed = periodic_gas(300, 1, overrides);
+    const Vec3<double> start = bed.momentum();
+    double scale = 0.0;
+    for (std::size_t p = 0; p < bed.particles().size(); ++p)
+      scale += bed.particles().mass[p] * bed.particles().velocity[p].norm();
+    for (int s = 0; s < 3000; ++s) bed.step();
+    EXPECT_GT(bed.coordination_number(), 0.0) << "no collisions: the test would prove nothing";
+    EXPECT_GT(bed.rebuilds(), 1u) << "no pair-list rebuild crossed";
+    EXPECT_LT((bed.momentum() - start).norm() / scale, 1e-12) << overrides.size() << " overrides";
+  }
 }
 
 TEST(Bed, OneAndTwoThreadsGiveTheSameBed) {
   // Pair forces are computed independently and gathered per particle in pair order, so the
-  // thread count cannot change a single bit.
-  Bed one = periodic_gas(300, 1), two = periodic_gas(300, 2);
+  // thread count cannot change a single bit (in packs too: a pair's lane does not depend on the
+  // pairs beside it).
+  for (const auto& overrides : {std::vector<std::string>{}, kWithTorques}) {
+    Bed one = periodic_gas(300, 1, overrides), two = periodic_gas(300, 2, overrides);
+    for (int s = 0; s < 2000; ++s) {
+      one.step();
+      two.step();
+    }
+    ASSERT_EQ(two.threads(), 2);
+    for (std::size_t p = 0; p < one.particles().size(); ++p) {
+      ASSERT_EQ(one.particles().position[p], two.particles().position[p]) << "particle " << p;
+      ASSERT_EQ(one.particles().spin[p], two.particles().spin[p]) << "particle " << p;
+    }
+  }
+}
+
+TEST(Bed, PackedPairLoopGivesTheOneContactLoopsBed) {
+  // The packed loop is evaluate_contact on packs of pairs (contact/pack.h); each lane does the
+  // one-contact arithmetic but for the order in which Eigen sums a dot product's terms, so the
+  // two loops part by round-off, which the collisions amplify: after 2000 steps of this gas
+  // 8e-14 radii and 3e-13 of the largest spin (measured). A lane mixed up with another would
+  // move a particle by the order of an overlap, 1e-2 radii.
+  if (!Bed::has_packed_pair_loop()) GTEST_SKIP() << "built without the packed pair loop";
+  Bed packed = periodic_gas(300, 1, kWithTorques), one = periodic_gas(300, 1, kWithTorques);
+  one.set_pair_packing(false);
   for (int s = 0; s < 2000; ++s) {
+    packed.step();
     one.step();
-    two.step();
   }
-  ASSERT_EQ(two.threads(), 2);
-  for (std::size_t p = 0; p < one.particles().size(); ++p) {
-    ASSERT_EQ(one.particles().position[p], two.particles().position[p]) << "particle " << p;
-    ASSERT_EQ(one.particles().spin[p], two.particles().spin[p]) << "particle " << p;
+  const Particles& P = packed.particles();
+  const Particles& O = one.particles();
+  double largest_shift = 0.0, largest_spin_change = 0.0, largest_spin = 0.0;
+  for (std::size_t p = 0; p < P.size(); ++p) {
+    largest_shift = std::max(largest_shift, (P.position[p] - O.position[p]).norm() / O.radius[p]);
+    largest_spin_change = std::max(largest_spin_change, (P.spin[p] - O.spin[p]).norm());
+    largest_spin = std::max(largest_spin, O.spin[p].norm());
   }
+  EXPECT_GT(packed.coordination_number(), 0.0) << "no contacts: the test would prove nothing";
+  EXPECT_GT(largest_shift, 0.0) << "the loops gave the same bits: was the packed loop taken?";
+  EXPECT_LT(largest_shift, 1e-11);
+  EXPECT_LT(largest_spin_change / largest_spin, 1e-10);
 }
 
 TEST(Bed, DepositSettlesWithSmallOverlaps) {

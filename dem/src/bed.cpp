@@ -10,6 +10,9 @@
 #include <omp.h>
 
 #include "contactcal/contact/error.h"
+#if defined(CONTACTCAL_PACKED_PAIR_LOOP)
+#include "contactcal/contact/packed_law.h"
+#endif
 #include "binary_io.h"
 
 namespace contactcal::dem {
@@ -32,6 +35,21 @@ void with_loop_law(const ContactModel<double>& law, F&& f) {
   law.with_fixed_slots(std::forward<F>(f));
 #endif
 }
+
+#if defined(CONTACTCAL_PACKED_PAIR_LOOP)
+// Whether the pair loop takes a law kPackLanes contacts at a time. Moving a pair's inputs and
+// history into the lanes costs about what a law without rolling and torsion costs to evaluate:
+// bed_bench on the 2178 bed, 1 thread, three alternating runs (M particle-steps/s, packed against
+// one contact at a time): linear law 2.51..2.58 against 2.82..2.91, the chapter's bed law
+// (plastic, adhesive, sintering) 2.20..2.64 against 2.51..2.97, the full law (the same with
+// rolling and torsion) 1.96..2.36 against 1.40..1.68. So only laws with those slots take packs.
+template <class Law>
+inline constexpr bool gains_from_packing = false;
+template <class Normal, class Adhesion, class Sliding, class Rolling, class Torsion, class Sinter>
+inline constexpr bool gains_from_packing<
+    FixedSlotLaw<double, Normal, Adhesion, Sliding, Rolling, Torsion, Sinter>> =
+    !std::is_same_v<Rolling, NoTorque<double>> || !std::is_same_v<Torsion, NoTorque<double>>;
+#endif
 
 // The base wall: the plane z = 0 with outward normal +z.
 ContactGeometry<double> base_wall_geometry(const Vec3<double>& centre, double radius, double mass) {
@@ -92,6 +110,14 @@ Bed::Bed(const ParameterSet& parameters, const BedConfig& config)
   cutoff_margin_ = std::max(pair_model_.interaction_range(), 0.0);
   skin_ = 0.1 * config_.min_radius;
   set_physics(StagePhysics{});
+}
+
+bool Bed::has_packed_pair_loop() {
+#if defined(CONTACTCAL_PACKED_PAIR_LOOP)
+  return true;
+#else
+  return false;
+#endif
 }
 
 void Bed::set_lateral_relaxation(double seconds) {
@@ -424,6 +450,72 @@ void Bed::compute_forces(double history_dt, bool pairs_up_to_date, bool hot_pack
       std::array<PairList::Load, 2>* const loads = pairs_.load.data();
       std::uint8_t* const engaged = pairs_.engaged.data();
       const double range = pair_range, dt = history_dt, kelvin = temperature;
+#if defined(CONTACTCAL_PACKED_PAIR_LOOP)
+      using Law = std::decay_t<decltype(pair_evaluate)>;
+      if constexpr (has_packed_form<Law> && gains_from_packing<Law>) if (pair_packing_) {
+        // kPackLanes pairs at a time (contact/pack.h): the same law, evaluate_contact on packs.
+        // Each block of the list collects its engaged pairs, then evaluates them in packs; a last
+        // partial pack repeats its last pair, whose lanes then compute and store the same numbers.
+        const auto packed = packed_law(pair_evaluate);
+        constexpr std::size_t kBlock = 256;
+        const std::size_t blocks = (pair_count + kBlock - 1) / kBlock;
+#pragma omp for schedule(dynamic, 1) nowait
+        for (std::size_t block = 0; block < blocks; ++block) {
+          std::array<std::uint32_t, kBlock> active;
+          int count = 0;
+          const std::size_t end = std::min(pair_count, (block + 1) * kBlock);
+          for (std::size_t k = block * kBlock; k < end; ++k) {
+            const HotBody& a = hot[first[k]];
+            const HotBody& b = hot[second[k]];
+            const double reach = a.radius + b.radius + range;
+            // A pair that is not engaged keeps the zero forces of its last evaluation (or rebuild).
+            if (!engaged[k] &&
+                (a.position - (b.position + offset[k])).squaredNorm() >= reach * reach)
+              continue;
+            active[count++] = static_cast<std::uint32_t>(k);
+          }
+          for (int start = 0; start < count; start += kPackLanes) {
+            std::array<std::uint32_t, kPackLanes> pair;
+            for (int lane = 0; lane < kPackLanes; ++lane)
+              pair[lane] = active[std::min(start + lane, count - 1)];
+            const auto i_of = [&](int lane) -> const HotBody& { return hot[first[pair[lane]]]; };
+            const auto j_of = [&](int lane) -> const HotBody& { return hot[second[pair[lane]]]; };
+            const auto g = sphere_sphere_geometry<Pack>(
+                vector_pack_of([&](int l) { return i_of(l).position; }),
+                pack_of([&](int l) { return i_of(l).radius; }),
+                pack_of([&](int l) { return i_of(l).mass; }),
+                vector_pack_of(
+                    [&](int l) { return Vec3<double>(j_of(l).position + offset[pair[l]]); }),
+                pack_of([&](int l) { return j_of(l).radius; }),
+                pack_of([&](int l) { return j_of(l).mass; }));
+            const auto kinematics = packed.kinematics(
+                g, vector_pack_of([&](int l) { return i_of(l).predicted_velocity; }),
+                vector_pack_of([&](int l) { return i_of(l).predicted_spin; }),
+                vector_pack_of([&](int l) { return j_of(l).predicted_velocity; }),
+                vector_pack_of([&](int l) { return j_of(l).predicted_spin; }));
+            const auto moved = packed.kinematics(
+                g, vector_pack_of([&](int l) { return i_of(l).velocity; }),
+                vector_pack_of([&](int l) { return i_of(l).spin; }),
+                vector_pack_of([&](int l) { return j_of(l).velocity; }),
+                vector_pack_of([&](int l) { return j_of(l).spin; }));
+            std::array<ContactState<double>*, kPackLanes> lane_states;
+            for (int lane = 0; lane < kPackLanes; ++lane) lane_states[lane] = &states[pair[lane]];
+            ContactState<Pack> state = gather_states<Law>(lane_states);
+            const auto f = packed(g, kinematics, state, dt, kelvin, &moved);
+            scatter_states<Law>(state, lane_states);
+            for (int lane = 0; lane < kPackLanes; ++lane) {
+              auto& load = loads[pair[lane]];
+              load[0].force = lane_of(f.force_on_i, lane);
+              load[0].torque = lane_of(f.torque_on_i, lane);
+              load[1].force = -load[0].force;
+              load[1].torque = lane_of(f.torque_on_j, lane);
+              engaged[pair[lane]] = f.active.lane(lane);
+            }
+          }
+        }
+        return;
+      }
+#endif
 #pragma omp for schedule(dynamic, 256) nowait
       for (std::size_t k = 0; k < pair_count; ++k) {
         const HotBody& a = hot[first[k]];

@@ -217,6 +217,11 @@ class Bed {
   void set_temperature(double temperature) { physics_.temperature = temperature; }
   const StagePhysics& physics() const { return physics_; }
   void set_walls(bool base_wall) { base_wall_ = base_wall; }
+  // Whether the pair loop evaluates contacts kPackLanes at a time (contact/pack.h) where the build
+  // has that loop (AVX2, see CMakeLists.txt) and the law gains from it; off: one contact at a
+  // time. The two differ by round-off (tests/bed_test.cpp). For benchmarks and that test.
+  void set_pair_packing(bool on) { pair_packing_ = on; }
+  static bool has_packed_pair_loop();
 
   // The indenter: a rigid sphere under displacement control (centre, velocity).
   void set_indenter(double radius, const Vec3<double>& centre);
@@ -298,6 +303,7 @@ class Bed {
   double cutoff_margin_ = 0.0;  // interaction range of the pair law [m]
   double skin_ = 0.0;
   bool base_wall_ = true;
+  bool pair_packing_ = true;
   bool forces_ready_ = false;
   int threads_ = 1;
   std::size_t rebuilds_ = 0, steps_ = 0;

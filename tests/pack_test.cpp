@@ -53,10 +53,16 @@ struct Motion {
   }
 };
 
+// How often the run met each regime (lane-steps; packs for mixed_packs), so that a test can check
+// it met them all.
+struct Regimes {
+  int out_of_range = 0, mixed_packs = 0, yielded = 0, plateau = 0;
+};
+
 // Compares lane by lane; returns the largest difference over every force, torque and history
 // field, relative to that field's largest magnitude over the run.
 template <class Law>
-double largest_lane_difference(const Law& law, int steps, int* lanes_out_of_range) {
+double largest_lane_difference(const Law& law, int steps, Regimes* regimes) {
   const auto packed = packed_law(law);
   const Motion motion;
   std::array<ContactState<double>, kPackLanes> one{};
@@ -70,7 +76,7 @@ double largest_lane_difference(const Law& law, int steps, int* lanes_out_of_rang
   auto compare3 = [&](const std::string& name, const V& a, const V& b) {
     for (int i = 0; i < 3; ++i) compare(name, a[i], b[i]);
   };
-  *lanes_out_of_range = 0;
+  *regimes = Regimes{};
   const double dt = 1e-6;
   for (int step = 0; step < steps; ++step) {
     const auto centre = vector_pack_of([&](int lane) { return motion.centre(lane, step); });
@@ -90,12 +96,15 @@ double largest_lane_difference(const Law& law, int steps, int* lanes_out_of_rang
     const auto g = sphere_sphere_geometry<Pack>(centre, radius, mass, origin, radius, mass);
     const auto k = packed.kinematics(g, velocity, spin, origin, origin);
     const auto f = packed(g, k, pack, dt, 293.15, nullptr);
+    if (any_lane(f.active) && !all_lanes(f.active)) ++regimes->mixed_packs;
     for (int lane = 0; lane < kPackLanes; ++lane) {
       const auto& e = expected[lane];
       EXPECT_EQ(f.active.lane(lane), e.active) << "step " << step << " lane " << lane;
       EXPECT_EQ(pack.in_contact.lane(lane), one[lane].in_contact);
       EXPECT_EQ(pack.sliding_yielded.lane(lane), one[lane].sliding_yielded);
-      if (!e.active) ++*lanes_out_of_range;
+      if (!e.active) ++regimes->out_of_range;
+      if (one[lane].sliding_yielded) ++regimes->yielded;
+      if (one[lane].plastic_overlap >= 1e-7) ++regimes->plateau;
       compare3("force_on_i", lane_of(f.force_on_i, lane), e.force_on_i);
       compare3("torque_on_i", lane_of(f.torque_on_i, lane), e.torque_on_i);
       compare3("torque_on_j", lane_of(f.torque_on_j, lane), e.torque_on_j);
@@ -132,9 +141,13 @@ TEST(Pack, FullChapterLawOnFourLanesEqualsItOneContactAtATime) {
     bool ran = false;
     with_compiled_law(chapter_law(psi), [&](const auto& law) {
       ran = true;
-      int out_of_range = 0;
-      EXPECT_LT(largest_lane_difference(law, 3000, &out_of_range), 1e-12) << "psi " << psi;
-      EXPECT_GT(out_of_range, 100) << "the run must take lanes out of range";
+      Regimes met;
+      EXPECT_LT(largest_lane_difference(law, 3000, &met), 1e-12) << "psi " << psi;
+      // The run must take lanes through every regime, and packs with lanes in and out of range.
+      EXPECT_GT(met.out_of_range, 100);
+      EXPECT_GT(met.mixed_packs, 100);
+      EXPECT_GT(met.yielded, 100);
+      EXPECT_GT(met.plateau, 100) << "delta_p must reach delta_* = 1e-7 m";
     });
     EXPECT_TRUE(ran);
   }
@@ -144,9 +157,11 @@ TEST(Pack, LinearLawOnFourLanesEqualsItOneContactAtATime) {
   bool ran = false;
   with_compiled_law(linear_law(), [&](const auto& law) {
     ran = true;
-    int out_of_range = 0;
-    EXPECT_LT(largest_lane_difference(law, 3000, &out_of_range), 1e-12);
-    EXPECT_GT(out_of_range, 100);
+    Regimes met;
+    EXPECT_LT(largest_lane_difference(law, 3000, &met), 1e-12);
+    EXPECT_GT(met.out_of_range, 100);
+    EXPECT_GT(met.mixed_packs, 100);
+    EXPECT_GT(met.yielded, 100);
   });
   EXPECT_TRUE(ran);
 }

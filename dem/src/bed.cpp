@@ -38,11 +38,12 @@ void with_loop_law(const ContactModel<double>& law, F&& f) {
 
 #if defined(CONTACTCAL_PACKED_PAIR_LOOP)
 // Whether the pair loop takes a law kPackLanes contacts at a time. Moving a pair's inputs and
-// history into the lanes costs about what a law without rolling and torsion costs to evaluate:
-// bed_bench on the 2178 bed, 1 thread, three alternating runs (M particle-steps/s, packed against
-// one contact at a time): linear law 2.51..2.58 against 2.82..2.91, the chapter's bed law
-// (plastic, adhesive, sintering) 2.20..2.64 against 2.51..2.97, the full law (the same with
-// rolling and torsion) 1.96..2.36 against 1.40..1.68. So only laws with those slots take packs.
+// history into the lanes costs about what a law without rolling and torsion costs to evaluate.
+// bed_bench on the 2178 bed, 1 thread, alternating runs, packed against one contact at a time
+// (M particle-steps/s; docs/performance.md, session 12): the linear law 2.51..2.58 against
+// 2.82..2.91 (three rounds); the chapter's bed law (plastic, adhesive, sintering) median ratio
+// 0.97 over six rounds; the full law (the same with rolling and torsion) 1.88..2.30 against
+// 1.49..1.72, median ratio 1.26 over six rounds. So only laws with those slots take packs.
 template <class Law>
 inline constexpr bool gains_from_packing = false;
 template <class Normal, class Adhesion, class Sliding, class Rolling, class Torsion, class Sinter>

@@ -21,13 +21,10 @@
 
 namespace contactcal {
 
-// One AVX-512 register of doubles where the build targets it, else one AVX register (which a
-// build for baseline x86-64 splits into two SSE2 halves).
-#if defined(__AVX512F__)
-inline constexpr int kPackLanes = 8;
-#else
+// One AVX register of doubles (a build for baseline x86-64 splits each operation into two SSE2
+// halves). Eight lanes in an AVX-512 build (-march=native on this VM) were no faster than four
+// (docs/performance.md, session 12).
 inline constexpr int kPackLanes = 4;
-#endif
 
 struct PackMask {
   typedef std::int64_t Bits __attribute__((vector_size(8 * kPackLanes), aligned(16)));
@@ -158,9 +155,7 @@ Pack lane_by_lane(F&& f, const Pack& a, const Pack& b) {
 
 // The lanes' sign bits in one integer (vmovmskpd), bit i for lane i.
 CONTACTCAL_INLINE int lane_bits(PackMask m) {
-#if defined(__AVX512F__)
-  return _mm512_movepi64_mask(reinterpret_cast<__m512i>(m.bits));
-#elif defined(__AVX__)
+#if defined(__AVX__)
   return _mm256_movemask_pd(reinterpret_cast<__m256d>(m.bits));
 #else
   int bits = 0;
@@ -186,9 +181,7 @@ CONTACTCAL_INLINE Vec3<Pack> choose(PackMask m, const Vec3<Pack>& if_true,
 
 // The packed square root: correctly rounded in each lane, as std::sqrt is (IEEE 754).
 CONTACTCAL_INLINE Pack sqrt(const Pack& x) {
-#if defined(__AVX512F__)
-  return Pack(_mm512_sqrt_pd(x.v));
-#elif defined(__AVX__)
+#if defined(__AVX__)
   return Pack(_mm256_sqrt_pd(x.v));
 #else
   Pack r;

@@ -2,10 +2,11 @@
 // the moves of contact data between one contact's layout and a pack's lanes.
 //
 //   model.with_fixed_slots([&](const auto& law) {
-//     const auto packed = packed_law(law);   // the same sub-models, parameters in every lane
-//     ContactState<Pack> s = gather_states(states);                 // four histories
-//     auto f = packed(g, k, s, dt, temperature, &moved);            // evaluate_contact on packs
-//     scatter_states(s, states);
+//     using Law = std::decay_t<decltype(law)>;
+//     const auto packed = packed_law(law);  // the same sub-models, parameters in every lane
+//     ContactState<Pack> s = gather_states<Law>(states);  // four histories (states[lane] points)
+//     auto f = packed(g, k, s, dt, temperature, &moved);  // evaluate_contact on packs
+//     scatter_states<Law>(s, states);
 //   });
 //
 // The evaluation is evaluate_contact itself (contact_model.h), with T = Pack: one law, one body.

@@ -451,6 +451,13 @@ void Bed::compute_forces(double history_dt, bool pairs_up_to_date, bool hot_pack
       std::array<PairList::Load, 2>* const loads = pairs_.load.data();
       std::uint8_t* const engaged = pairs_.engaged.data();
       const double range = pair_range, dt = history_dt, kelvin = temperature;
+      // A pair that is not engaged keeps the zero forces of its last evaluation (or rebuild):
+      // it is passed over unless it has come within reach (image: j's periodic image).
+      const auto passed_over = [&](std::size_t k, const HotBody& a, const HotBody& b,
+                                   const Vec3<double>& image) {
+        const double reach = a.radius + b.radius + range;
+        return !engaged[k] && (a.position - image).squaredNorm() >= reach * reach;
+      };
 #if defined(CONTACTCAL_PACKED_PAIR_LOOP)
       using Law = std::decay_t<decltype(pair_evaluate)>;
       if constexpr (has_packed_form<Law> && gains_from_packing<Law>) if (pair_packing_) {
@@ -468,11 +475,7 @@ void Bed::compute_forces(double history_dt, bool pairs_up_to_date, bool hot_pack
           for (std::size_t k = block * kBlock; k < end; ++k) {
             const HotBody& a = hot[first[k]];
             const HotBody& b = hot[second[k]];
-            const double reach = a.radius + b.radius + range;
-            // A pair that is not engaged keeps the zero forces of its last evaluation (or rebuild).
-            if (!engaged[k] &&
-                (a.position - (b.position + offset[k])).squaredNorm() >= reach * reach)
-              continue;
+            if (passed_over(k, a, b, b.position + offset[k])) continue;
             active[count++] = static_cast<std::uint32_t>(k);
           }
           for (int start = 0; start < count; start += kPackLanes) {
@@ -522,9 +525,7 @@ void Bed::compute_forces(double history_dt, bool pairs_up_to_date, bool hot_pack
         const HotBody& a = hot[first[k]];
         const HotBody& b = hot[second[k]];
         const Vec3<double> image = b.position + offset[k];
-        const double reach = a.radius + b.radius + range;
-        // A pair that is not engaged keeps the zero forces of its last evaluation (or rebuild).
-        if (!engaged[k] && (a.position - image).squaredNorm() >= reach * reach) continue;
+        if (passed_over(k, a, b, image)) continue;
         ContactState<double>& state = states[k];
         const auto g = sphere_sphere_geometry(a.position, a.radius, a.mass, image, b.radius, b.mass);
         // Dashpots see the predicted end-of-step velocities, springs the half-step ones (as the

@@ -7,6 +7,11 @@
 // contact are a plain `if` and `?:`. Parameters are broadcast (every lane holds the same value),
 // so a branch on a parameter, all_lanes(psi == 1.0), is taken by all lanes or none.
 //
+// Which laws run on packs: the sub-models ContactModel::with_fixed_slots compiles (linear and
+// chapter plastic normal, linear reversible adhesion, linear sliding, rolling, torsion, power-law
+// sinter), through packed_law.h. Hertz, DMT, Mindlin, Mindlin-Deresiewicz and the WLF sinter law
+// are still written for one contact (they branch on plain values) and are evaluated one at a time.
+//
 // Each lane is computed with the operations, and in the order, of the one-contact evaluation,
 // except where Eigen sums a 3-vector's products in another order (its vectorised reduction for
 // double); tests/pack_test.cpp measures how far a pack lane and the one-contact law differ.
@@ -196,11 +201,6 @@ CONTACTCAL_INLINE Pack sqrt(const Pack& x) {
 inline Pack pow(const Pack& x, const Pack& y) {
   Pack r;
   for (int i = 0; i < kPackLanes; ++i) r.v[i] = std::pow(x.v[i], y.v[i]);
-  return r;
-}
-inline Pack cbrt(const Pack& x) {
-  Pack r;
-  for (int i = 0; i < kPackLanes; ++i) r.v[i] = std::cbrt(x.v[i]);
   return r;
 }
 

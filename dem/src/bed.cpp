@@ -414,7 +414,8 @@ void Bed::rebuild_pairs() {
   ++rebuilds_;
 }
 
-void Bed::compute_forces(double history_dt, bool pairs_up_to_date, bool hot_packed) {
+bool Bed::compute_forces(double history_dt, bool pairs_up_to_date, bool hot_packed,
+                         double half_kick) {
   if (!pairs_up_to_date) {
     rebuild_pairs();
     hot_packed = false;  // the particles were renumbered
@@ -426,6 +427,7 @@ void Bed::compute_forces(double history_dt, bool pairs_up_to_date, bool hot_pack
   const double wall_range = wall_law_.interaction_range();
   const std::size_t pair_count = pairs_.size();
   const Vec3<double> zero = Vec3<double>::Zero();
+  bool finite = true;
 
   hot_.resize(n);
 #pragma omp parallel num_threads(threads_)
@@ -434,11 +436,61 @@ void Bed::compute_forces(double history_dt, bool pairs_up_to_date, bool hot_pack
 #pragma omp for schedule(static)
       for (std::size_t p = 0; p < n; ++p) pack_hot(p);
     }
+    // Base wall z = 0 and the indenter: one history per particle. First and without a barrier:
+    // in cell order the particles at the bottom, the only ones on the wall, are in the first
+    // thread's share, and the other threads start on the pairs (scheduled dynamically) meanwhile.
+    // The pair loop touches none of the wall's data; its barrier waits for both.
+    with_loop_law(wall_law_, [&](const auto& wall_evaluate) CONTACTCAL_FLATTEN {
+      // The packed records and local pointers, as in the pair loop.
+      const HotBody* const hot = hot_.data();
+      ContactState<double>* const wall_states = wall_.state.data();
+      Vec3<double>* const wall_force = wall_.force.data();
+      Vec3<double>* const wall_torque = wall_.torque.data();
+      ContactState<double>* const indenter_states = indenter_contacts_.state.data();
+      Vec3<double>* const indenter_force = indenter_contacts_.force.data();
+      Vec3<double>* const indenter_torque = indenter_contacts_.torque.data();
+      const bool base_wall = base_wall_, indenter = indenter_;
+      const double indenter_radius = indenter_radius_;
+      const Vec3<double> indenter_centre = indenter_centre_, indenter_velocity = indenter_velocity_;
+      const double range = wall_range, dt = history_dt, kelvin = temperature;
+#pragma omp for schedule(static) nowait
+      for (std::size_t p = 0; p < n; ++p) {
+        const HotBody& body = hot[p];
+        auto& state = wall_states[p];
+        if (base_wall && (state.in_contact || body.radius - body.position.z() > -range)) {
+          const auto g = base_wall_geometry(body.position, body.radius, body.mass);
+          const auto kinematics = wall_evaluate.kinematics(g, body.predicted_velocity,
+                                                           body.predicted_spin, zero, zero);
+          const auto moved = wall_evaluate.kinematics(g, body.velocity, body.spin, zero, zero);
+          const auto f = wall_evaluate(g, kinematics, state, dt, kelvin, &moved);
+          wall_force[p] = f.force_on_i;
+          wall_torque[p] = f.torque_on_i;
+        } else {
+          wall_force[p] = wall_torque[p] = zero;
+        }
+        auto& touch = indenter_states[p];
+        indenter_force[p] = indenter_torque[p] = zero;
+        if (!indenter) continue;
+        const Vec3<double> image = body.position + periodic_offset(indenter_centre, body.position);
+        const double reach = body.radius + indenter_radius + range;
+        if (!touch.in_contact && (image - indenter_centre).squaredNorm() >= reach * reach) continue;
+        // The indenter is the parameter file's counterpart surface: the particle-wall model.
+        auto g = sphere_sphere_geometry(image, body.radius, body.mass, indenter_centre,
+                                        indenter_radius, body.mass);
+        g.effective_mass = body.mass;  // the indenter is rigid and of infinite mass
+        const auto kinematics = wall_evaluate.kinematics(g, body.predicted_velocity,
+                                                         body.predicted_spin, indenter_velocity, zero);
+        const auto moved =
+            wall_evaluate.kinematics(g, body.velocity, body.spin, indenter_velocity, zero);
+        const auto f = wall_evaluate(g, kinematics, touch, dt, kelvin, &moved);
+        indenter_force[p] = f.force_on_i;
+        indenter_torque[p] = f.torque_on_i;
+      }
+    });
+
     // The law compiled for its sub-models, nothing for the slots that are off
     // (ContactModel::with_fixed_slots), and flattened as ContactModel::evaluate is: left to its
     // heuristics, GCC calls Eigen's small functions out of line part-way through the loop.
-    // No barrier after it: the wall loop touches none of its data, and a thread done with its
-    // pairs starts on its particles' walls (the gather's barrier waits for both).
     with_loop_law(pair_law_, [&](const auto& pair_evaluate) CONTACTCAL_FLATTEN {
       // The arrays as local pointers, kept in registers: read through the vectors, their data
       // pointers would be loaded again after every store of an Eigen packet or a byte (types that
@@ -467,7 +519,7 @@ void Bed::compute_forces(double history_dt, bool pairs_up_to_date, bool hot_pack
         const auto packed = packed_law(pair_evaluate);
         constexpr std::size_t kBlock = 256;
         const std::size_t blocks = (pair_count + kBlock - 1) / kBlock;
-#pragma omp for schedule(dynamic, 1) nowait
+#pragma omp for schedule(dynamic, 1)
         for (std::size_t block = 0; block < blocks; ++block) {
           std::array<std::uint32_t, kBlock> active;
           int count = 0;
@@ -520,7 +572,7 @@ void Bed::compute_forces(double history_dt, bool pairs_up_to_date, bool hot_pack
         return;
       }
 #endif
-#pragma omp for schedule(dynamic, 256) nowait
+#pragma omp for schedule(dynamic, 256)
       for (std::size_t k = 0; k < pair_count; ++k) {
         const HotBody& a = hot[first[k]];
         const HotBody& b = hot[second[k]];
@@ -543,55 +595,6 @@ void Bed::compute_forces(double history_dt, bool pairs_up_to_date, bool hot_pack
       }
     });
 
-    // Base wall z = 0 and the indenter: one history per particle.
-    with_loop_law(wall_law_, [&](const auto& wall_evaluate) CONTACTCAL_FLATTEN {
-      // The packed records and local pointers, as in the pair loop.
-      const HotBody* const hot = hot_.data();
-      ContactState<double>* const wall_states = wall_.state.data();
-      Vec3<double>* const wall_force = wall_.force.data();
-      Vec3<double>* const wall_torque = wall_.torque.data();
-      ContactState<double>* const indenter_states = indenter_contacts_.state.data();
-      Vec3<double>* const indenter_force = indenter_contacts_.force.data();
-      Vec3<double>* const indenter_torque = indenter_contacts_.torque.data();
-      const bool base_wall = base_wall_, indenter = indenter_;
-      const double indenter_radius = indenter_radius_;
-      const Vec3<double> indenter_centre = indenter_centre_, indenter_velocity = indenter_velocity_;
-      const double range = wall_range, dt = history_dt, kelvin = temperature;
-#pragma omp for schedule(static)
-      for (std::size_t p = 0; p < n; ++p) {
-        const HotBody& body = hot[p];
-        auto& state = wall_states[p];
-        if (base_wall && (state.in_contact || body.radius - body.position.z() > -range)) {
-          const auto g = base_wall_geometry(body.position, body.radius, body.mass);
-          const auto kinematics = wall_evaluate.kinematics(g, body.predicted_velocity,
-                                                           body.predicted_spin, zero, zero);
-          const auto moved = wall_evaluate.kinematics(g, body.velocity, body.spin, zero, zero);
-          const auto f = wall_evaluate(g, kinematics, state, dt, kelvin, &moved);
-          wall_force[p] = f.force_on_i;
-          wall_torque[p] = f.torque_on_i;
-        } else {
-          wall_force[p] = wall_torque[p] = zero;
-        }
-        auto& touch = indenter_states[p];
-        indenter_force[p] = indenter_torque[p] = zero;
-        if (!indenter) continue;
-        const Vec3<double> image = body.position + periodic_offset(indenter_centre, body.position);
-        const double reach = body.radius + indenter_radius + range;
-        if (!touch.in_contact && (image - indenter_centre).squaredNorm() >= reach * reach) continue;
-        // The indenter is the parameter file's counterpart surface: the particle-wall model.
-        auto g = sphere_sphere_geometry(image, body.radius, body.mass, indenter_centre,
-                                        indenter_radius, body.mass);
-        g.effective_mass = body.mass;  // the indenter is rigid and of infinite mass
-        const auto kinematics = wall_evaluate.kinematics(g, body.predicted_velocity,
-                                                         body.predicted_spin, indenter_velocity, zero);
-        const auto moved =
-            wall_evaluate.kinematics(g, body.velocity, body.spin, indenter_velocity, zero);
-        const auto f = wall_evaluate(g, kinematics, touch, dt, kelvin, &moved);
-        indenter_force[p] = f.force_on_i;
-        indenter_torque[p] = f.torque_on_i;
-      }
-    });
-
     // Gather in pair order: the sums do not depend on the thread count.
     const Vec3<double> gravity(0.0, 0.0, -physics_.gravity);
     const double drag = physics_.background_damping;
@@ -607,7 +610,11 @@ void Bed::compute_forces(double history_dt, bool pairs_up_to_date, bool hot_pack
     const std::array<PairList::Load, 2>* const loads = pairs_.load.data();
     Vec3<double>* const total_force = P.force.data();
     Vec3<double>* const total_torque = P.torque.data();
-#pragma omp for schedule(static)
+    const double* const inverse_mass = P.inverse_mass.data();
+    const double* const inverse_inertia = P.inverse_inertia.data();
+    Vec3<double>* const velocity = P.velocity.data();
+    Vec3<double>* const spin = P.spin.data();
+#pragma omp for schedule(static) reduction(&& : finite)
     for (std::size_t p = 0; p < n; ++p) {
       Vec3<double> force = mass[p] * gravity + wall_force[p] + indenter_force[p];
       Vec3<double> torque = wall_torque[p] + indenter_torque[p];
@@ -624,9 +631,16 @@ void Bed::compute_forces(double history_dt, bool pairs_up_to_date, bool hot_pack
       }
       total_force[p] = force;
       total_torque[p] = torque;
+      if (half_kick > 0.0) {
+        // Velocity Verlet's closing half kick (step()), in the same pass over the particles.
+        velocity[p] += (half_kick * inverse_mass[p]) * force;
+        spin[p] += (half_kick * inverse_inertia[p]) * torque;
+        finite = finite && std::isfinite(velocity[p].squaredNorm());
+      }
     }
   }
   forces_ready_ = true;
+  return finite;
 }
 
 // Velocity Verlet (Allen & Tildesley 1987) with the two-body integrator's treatment of the
@@ -689,14 +703,9 @@ void Bed::step() {
   time_ += dt;
   ++steps_;
   // Verlet list: valid while no particle moved more than half the skin (as pairs_valid()).
-  compute_forces(dt, list_built && largest_move_squared <= 0.25 * skin_ * skin_, true);
-  bool finite = true;
-#pragma omp parallel for schedule(static) num_threads(threads_) reduction(&& : finite)
-  for (std::size_t p = 0; p < n; ++p) {
-    velocity[p] += (half * inverse_mass[p]) * force[p];
-    spin[p] += (half * inverse_inertia[p]) * torque[p];
-    finite = finite && std::isfinite(velocity[p].squaredNorm());
-  }
+  // The forces at the new positions, then the closing half kick v += dt/2 a(t + dt).
+  const bool finite =
+      compute_forces(dt, list_built && largest_move_squared <= 0.25 * skin_ * skin_, true, half);
   if (!finite)
     throw Error("bed became unstable at t = " + std::to_string(time_) +
                 " s: a particle has a non-finite velocity; raise steps_per_collision");

@@ -288,8 +288,11 @@ class Bed {
   void relax_lateral_stress();
   std::uint64_t id_key(std::size_t pair) const;  // (smaller id, larger id) of a pair
   // Forces at the current positions; rebuilds the pair list unless it is up to date, and packs
-  // the pair loop's particle records unless the caller did (pack_hot).
-  void compute_forces(double history_dt, bool pairs_up_to_date, bool hot_packed);
+  // the pair loop's particle records unless the caller did (pack_hot). With half_kick > 0 [s]
+  // also v += half_kick F / m and omega += half_kick M / I; returns whether every velocity is
+  // finite.
+  bool compute_forces(double history_dt, bool pairs_up_to_date, bool hot_packed,
+                      double half_kick = 0.0);
   void pack_hot(std::size_t p);
   Vec3<double> periodic_offset(const Vec3<double>& from, const Vec3<double>& to) const;
 

@@ -52,6 +52,12 @@ inline constexpr bool gains_from_packing<
     !std::is_same_v<Rolling, NoTorque<double>> || !std::is_same_v<Torsion, NoTorque<double>>;
 #endif
 
+// The first of thread t's items when `count` items are split into `threads` contiguous shares
+// of (nearly) equal size; share_of(threads, threads, count) = count.
+std::size_t share_of(int thread, int threads, std::size_t count) {
+  return count * static_cast<std::size_t>(thread) / static_cast<std::size_t>(threads);
+}
+
 // The base wall: the plane z = 0 with outward normal +z.
 ContactGeometry<double> base_wall_geometry(const Vec3<double>& centre, double radius, double mass) {
   return sphere_wall_geometry(centre, radius, mass, Vec3<double>::Zero().eval(),
@@ -414,6 +420,58 @@ void Bed::rebuild_pairs() {
   ++rebuilds_;
 }
 
+// Splits the pair list into contiguous thread shares of equal estimated work: an engaged pair
+// costs an evaluation (1), a pair of the skin out of contact a distance check (0.15), and each
+// thread also evaluates the base-wall contacts of its share of the particles (the wall loop's
+// split; in cell order those at the bottom, the only ones on the wall, come first, so the first
+// thread takes fewer pairs). Recomputed at each rebuild of the list, when its pairs change.
+void Bed::balance_pair_shares() {
+  const std::size_t pair_count = pairs_.size(), n = particles_.size();
+  const auto threads = static_cast<std::size_t>(threads_);
+  constexpr double kSkinPairCost = 0.15;
+  std::vector<double> wall_cost(threads, 0.0);
+  double total = 0.0;
+  for (std::size_t t = 0; t < threads; ++t) {
+    if (base_wall_)
+      for (std::size_t p = share_of(static_cast<int>(t), threads_, n);
+           p < share_of(static_cast<int>(t) + 1, threads_, n); ++p)
+        wall_cost[t] += wall_.state[p].in_contact ? 1.0 : 0.0;
+    total += wall_cost[t];
+  }
+  for (std::size_t k = 0; k < pair_count; ++k) total += pairs_.engaged[k] ? 1.0 : kSkinPairCost;
+  const double target = total / static_cast<double>(threads);
+  pair_share_.assign(threads + 1, pair_count);
+  pair_share_[0] = 0;
+  std::size_t k = 0;
+  for (std::size_t t = 0; t + 1 < threads; ++t) {
+    double work = wall_cost[t];
+    while (k < pair_count && work < target) work += pairs_.engaged[k++] ? 1.0 : kSkinPairCost;
+    pair_share_[t + 1] = k;
+  }
+  pair_share_rebuild_ = rebuilds_;
+}
+
+// Moves the boundaries of the pair shares towards equal busy times of the threads (the cost
+// model of balance_pair_shares is a first guess; what a pair costs depends on the law and the
+// machine). Moving a boundary by (a - b) / (a + b) / 2 of its neighbours' pairs levels their last
+// times a and b if the time is proportional to the pairs; it moves half of that, and by at most
+// 1% of those pairs per step, so that one step slowed by the machine does not throw it off.
+// Which thread evaluates a pair changes no result.
+void Bed::adjust_pair_shares() {
+  if (pair_share_.size() != pair_busy_.size() + 1 || pair_busy_.size() < 2) return;
+  for (std::size_t t = 1; t < pair_busy_.size(); ++t) {
+    const double before = pair_busy_[t - 1], after = pair_busy_[t];
+    if (!(before > 0.0) || !(after > 0.0)) return;  // the one-contact loop did not run
+    const auto low = static_cast<double>(pair_share_[t - 1]);
+    const auto high = static_cast<double>(pair_share_[t + 1]);
+    const double span = high - low;
+    const double shift = std::clamp(0.25 * (before - after) / (before + after) * span,
+                                    -0.01 * span, 0.01 * span);
+    pair_share_[t] = static_cast<std::size_t>(
+        std::clamp(std::round(static_cast<double>(pair_share_[t]) - shift), low, high));
+  }
+}
+
 bool Bed::compute_forces(double history_dt, bool pairs_up_to_date, bool hot_packed,
                          double half_kick) {
   if (!pairs_up_to_date) {
@@ -428,18 +486,24 @@ bool Bed::compute_forces(double history_dt, bool pairs_up_to_date, bool hot_pack
   const std::size_t pair_count = pairs_.size();
   const Vec3<double> zero = Vec3<double>::Zero();
   bool finite = true;
+  if (pair_share_rebuild_ != rebuilds_ || pair_share_.empty() || pair_share_.back() != pair_count ||
+      pair_share_.size() != static_cast<std::size_t>(threads_) + 1)
+    balance_pair_shares();
+  const std::vector<std::size_t>& pair_share = pair_share_;
 
   hot_.resize(n);
+  pair_busy_.assign(static_cast<std::size_t>(threads_), 0.0);
 #pragma omp parallel num_threads(threads_)
   {
+    const double region_start = omp_get_wtime();
     if (!hot_packed) {
 #pragma omp for schedule(static)
       for (std::size_t p = 0; p < n; ++p) pack_hot(p);
     }
     // Base wall z = 0 and the indenter: one history per particle. First and without a barrier:
     // in cell order the particles at the bottom, the only ones on the wall, are in the first
-    // thread's share, and the other threads start on the pairs (scheduled dynamically) meanwhile.
-    // The pair loop touches none of the wall's data; its barrier waits for both.
+    // thread's share, and the other threads start on their pairs meanwhile (their shares are
+    // larger). The pair loop touches none of the wall's data; its barrier waits for both.
     with_loop_law(wall_law_, [&](const auto& wall_evaluate) CONTACTCAL_FLATTEN {
       // The packed records and local pointers, as in the pair loop.
       const HotBody* const hot = hot_.data();
@@ -453,8 +517,9 @@ bool Bed::compute_forces(double history_dt, bool pairs_up_to_date, bool hot_pack
       const double indenter_radius = indenter_radius_;
       const Vec3<double> indenter_centre = indenter_centre_, indenter_velocity = indenter_velocity_;
       const double range = wall_range, dt = history_dt, kelvin = temperature;
-#pragma omp for schedule(static) nowait
-      for (std::size_t p = 0; p < n; ++p) {
+      const int thread = omp_get_thread_num(), threads = omp_get_num_threads();
+      const std::size_t wall_end = share_of(thread + 1, threads, n);
+      for (std::size_t p = share_of(thread, threads, n); p < wall_end; ++p) {
         const HotBody& body = hot[p];
         auto& state = wall_states[p];
         if (base_wall && (state.in_contact || body.radius - body.position.z() > -range)) {
@@ -572,8 +637,17 @@ bool Bed::compute_forces(double history_dt, bool pairs_up_to_date, bool hot_pack
         return;
       }
 #endif
-#pragma omp for schedule(dynamic, 256)
-      for (std::size_t k = 0; k < pair_count; ++k) {
+      // Each thread a contiguous share of the list, balanced on the work (balance_pair_shares,
+      // adjust_pair_shares). bed_bench linear:1:2, alternating rounds against the same build
+      // with schedule(dynamic, 256): even static shares 0.93 (the wall contacts and the denser
+      // bottom of the bed fall to the first thread), cost-model shares 1.00, adjusted shares
+      // 1.06 (medians of 6-8 rounds); 2 threads against 1 thread then 1.75 instead of 1.57.
+      const int thread = omp_get_thread_num(), threads = omp_get_num_threads();
+      const bool balanced = pair_share.size() == static_cast<std::size_t>(threads) + 1;
+      const std::size_t begin = balanced ? pair_share[thread] : share_of(thread, threads, pair_count);
+      const std::size_t end =
+          balanced ? pair_share[thread + 1] : share_of(thread + 1, threads, pair_count);
+      for (std::size_t k = begin; k < end; ++k) {
         const HotBody& a = hot[first[k]];
         const HotBody& b = hot[second[k]];
         const Vec3<double> image = b.position + offset[k];
@@ -593,6 +667,8 @@ bool Bed::compute_forces(double history_dt, bool pairs_up_to_date, bool hot_pack
         load[1].torque = f.torque_on_j;
         engaged[k] = state.in_contact;
       }
+      if (balanced) pair_busy_[static_cast<std::size_t>(thread)] = omp_get_wtime() - region_start;
+#pragma omp barrier
     });
 
     // Gather in pair order: the sums do not depend on the thread count.
@@ -640,6 +716,7 @@ bool Bed::compute_forces(double history_dt, bool pairs_up_to_date, bool hot_pack
     }
   }
   forces_ready_ = true;
+  adjust_pair_shares();
   return finite;
 }
 
@@ -980,6 +1057,7 @@ void Bed::load_state(binary_io::Reader& in) {
                       PairList::Load{-force_on_i[k], torque_on_j[k]}};
   }
   forces_ready_ = flags & 4u;
+  pair_share_rebuild_ = std::numeric_limits<std::size_t>::max();  // another list: rebalanced
 }
 
 }  // namespace contactcal::dem

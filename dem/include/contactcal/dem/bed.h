@@ -293,6 +293,8 @@ class Bed {
   // finite.
   bool compute_forces(double history_dt, bool pairs_up_to_date, bool hot_packed,
                       double half_kick = 0.0);
+  void balance_pair_shares();
+  void adjust_pair_shares();
   void pack_hot(std::size_t p);
   Vec3<double> periodic_offset(const Vec3<double>& from, const Vec3<double>& to) const;
 
@@ -319,6 +321,11 @@ class Bed {
   };
   std::vector<HotBody> hot_;
   PairList pairs_;
+  // The pair loop's thread shares, pair_share_[t] .. pair_share_[t + 1], for the list of rebuild
+  // number pair_share_rebuild_ (balance_pair_shares).
+  std::vector<std::size_t> pair_share_;
+  std::size_t pair_share_rebuild_ = std::numeric_limits<std::size_t>::max();
+  std::vector<double> pair_busy_;  // per thread: seconds to the end of its pairs, last step
   std::vector<Vec3<double>> built_at_;  // positions at the last rebuild
   BodyContacts wall_, indenter_contacts_;
   std::vector<std::uint64_t> neck_reference_;  // sorted id keys (mark_neck_reference)

@@ -294,6 +294,13 @@ void Bed::rebuild_pairs() {
   const double wx = box_ / nx;
   const int nz = n ? static_cast<int>((z_high - z_low) / cell) + 1 : 1;
   const std::size_t cells = static_cast<std::size_t>(nx) * nx * nz;
+  // Cells in columns, z fastest: the layer is a few cells thick, so a cell's neighbours above and
+  // below are next to it in memory and those in y a few columns away; with z slowest (rows of
+  // x, then y, then layers) the neighbours below were a whole layer of cells away, outside the
+  // L2 cache on large beds.
+  auto cell_index = [&](int cx, int cy, int cz) {
+    return static_cast<std::size_t>((cy * nx + cx) * nz + cz);
+  };
   // Counting sort of the particles into cells; within a cell they stay in index order.
   std::vector<std::uint32_t> cell_of(n), cell_start(cells + 1, 0), members(n);
   for (std::size_t p = 0; p < n; ++p) {
@@ -301,7 +308,7 @@ void Bed::rebuild_pairs() {
     const int cx = std::min(nx - 1, static_cast<int>(x.x() / wx));
     const int cy = std::min(nx - 1, static_cast<int>(x.y() / wx));
     const int cz = std::min(nz - 1, static_cast<int>((x.z() - z_low) / cell));
-    cell_of[p] = static_cast<std::uint32_t>((cz * nx + cy) * nx + cx);
+    cell_of[p] = static_cast<std::uint32_t>(cell_index(cx, cy, cz));
     ++cell_start[cell_of[p] + 1];
   }
   for (std::size_t c = 0; c < cells; ++c) cell_start[c + 1] += cell_start[c];
@@ -351,7 +358,7 @@ void Bed::rebuild_pairs() {
   std::vector<std::uint32_t> candidates;
   for (std::size_t i = 0; i < n; ++i) {
     const int c = static_cast<int>(cell_of[i]);
-    const int cx = c % nx, cy = (c / nx) % nx, cz = c / (nx * nx);
+    const int cz = c % nz, cx = (c / nz) % nx, cy = c / (nz * nx);
     candidates.clear();
     for (int dz = -1; dz <= 1; ++dz) {
       const int z = cz + dz;
@@ -359,7 +366,7 @@ void Bed::rebuild_pairs() {
       for (int dy = -1; dy <= 1; ++dy)
         for (int dx = -1; dx <= 1; ++dx) {
           const std::size_t neighbour =
-              static_cast<std::size_t>((z * nx + (cy + dy + nx) % nx) * nx + (cx + dx + nx) % nx);
+              cell_index((cx + dx + nx) % nx, (cy + dy + nx) % nx, z);
           for (std::uint32_t m = cell_start[neighbour]; m < cell_start[neighbour + 1]; ++m) {
             const std::uint32_t j = members[m];
             if (j <= i) continue;
@@ -423,8 +430,7 @@ void Bed::rebuild_pairs() {
 // Splits the pair list into contiguous thread shares of equal estimated work: an engaged pair
 // costs an evaluation (1), a pair of the skin out of contact a distance check (0.15), and each
 // thread also evaluates the base-wall contacts of its share of the particles (the wall loop's
-// split; in cell order those at the bottom, the only ones on the wall, come first, so the first
-// thread takes fewer pairs). Recomputed at each rebuild of the list, when its pairs change.
+// split). Recomputed at each rebuild of the list, when its pairs change.
 void Bed::balance_pair_shares() {
   const std::size_t pair_count = pairs_.size(), n = particles_.size();
   const auto threads = static_cast<std::size_t>(threads_);
@@ -501,9 +507,8 @@ bool Bed::compute_forces(double history_dt, bool pairs_up_to_date, bool hot_pack
       for (std::size_t p = 0; p < n; ++p) pack_hot(p);
     }
     // Base wall z = 0 and the indenter: one history per particle. First and without a barrier:
-    // in cell order the particles at the bottom, the only ones on the wall, are in the first
-    // thread's share, and the other threads start on their pairs meanwhile (their shares are
-    // larger). The pair loop touches none of the wall's data; its barrier waits for both.
+    // a thread done with its wall contacts starts on its pairs, whose share allows for them. The
+    // pair loop touches none of the wall's data; its barrier waits for both.
     with_loop_law(wall_law_, [&](const auto& wall_evaluate) CONTACTCAL_FLATTEN {
       // The packed records and local pointers, as in the pair loop.
       const HotBody* const hot = hot_.data();
@@ -639,9 +644,10 @@ bool Bed::compute_forces(double history_dt, bool pairs_up_to_date, bool hot_pack
 #endif
       // Each thread a contiguous share of the list, balanced on the work (balance_pair_shares,
       // adjust_pair_shares). bed_bench linear:1:2, alternating rounds against the same build
-      // with schedule(dynamic, 256): even static shares 0.93 (the wall contacts and the denser
-      // bottom of the bed fall to the first thread), cost-model shares 1.00, adjusted shares
-      // 1.06 (medians of 6-8 rounds); 2 threads against 1 thread then 1.75 instead of 1.57.
+      // with schedule(dynamic, 256), cells then in rows: even static shares 0.93 (the wall
+      // contacts and the denser bottom of the bed fell to the first thread), cost-model shares
+      // 1.00, adjusted shares 1.06 (medians of 6-8 rounds); 2 threads against 1 thread then 1.75
+      // instead of 1.57.
       const int thread = omp_get_thread_num(), threads = omp_get_num_threads();
       const bool balanced = pair_share.size() == static_cast<std::size_t>(threads) + 1;
       const std::size_t begin = balanced ? pair_share[thread] : share_of(thread, threads, pair_count);

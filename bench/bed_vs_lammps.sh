@@ -7,6 +7,8 @@
 # same length after the same 20-step start and reports its fastest. Prints each round's ratio and
 # the median. On a shared VM the rate of either code drifts by +-30% over minutes; the two runs of
 # a round see the same machine, so the median of the per-round ratios is the figure to quote.
+# Then ROUNDS rounds of the bed alone: 2 threads against 1 on the 2178 and the 64x bed, and the
+# 64x bed's cost per particle-step against the 2178 one's, each a per-round ratio and its median.
 # Usage: bench/bed_vs_lammps.sh [--quick] [--rounds ROUNDS]
 set -euo pipefail
 cd "$(dirname "$0")/.."
@@ -53,6 +55,16 @@ ours_rate() {
   build/bench/bed_bench "$out/settled.bin" --only linear:1:1 ${args[@]+"${args[@]}"} |
     awk '/contactcal_linear_1thread_particle_steps_per_second/ {print $2}'
 }
+# particle-steps/s of one bed_bench case LAW:COPIES:THREADS (the table's rate column, in M)
+case_rate() {
+  build/bench/bed_bench "$out/settled.bin" --only "$1" ${args[@]+"${args[@]}"} |
+    awk '$1 ~ /^(linear|chapter|full)$/ {print $4}'
+}
+# the median of the numbers on stdin, with the lowest and highest: "median lowest highest"
+median_of() {
+  sort -g | awk '{r[NR] = $1} END {
+    printf "%.2f %.2f %.2f\n", NR % 2 ? r[(NR + 1) / 2] : 0.5 * (r[NR / 2] + r[NR / 2 + 1]), r[1], r[NR] }'
+}
 echo "LAMMPS (gran/hooke/history, 1 core) against contactcal's bed (linear law, 1 thread), $rounds rounds:"
 ratios=()
 for round in $(seq "$rounds"); do
@@ -73,3 +85,29 @@ printf '%s\n' "${ratios[@]}" | sort -g | awk -v nb="$neighbours" '{r[NR] = $1} E
   median = NR % 2 ? r[(NR + 1) / 2] : 0.5 * (r[NR / 2] + r[NR / 2 + 1])
   printf "LAMMPS half list: %.1f neighbours/atom\n", nb
   printf "ratio contactcal / LAMMPS: median %.2f over %d rounds (lowest %.2f, highest %.2f)\n", median, NR, r[1], r[NR] }'
+# The bed's own targets (issue 5), in rounds as well: within a round the cases run back to back,
+# so that their ratios see the same machine. 2 threads against 1 on the 2178 and the 64x bed
+# (target >= 1.7), and the cost per particle-step of the 64x bed against the 2178 one (<= 1.3).
+echo "contactcal's bed (linear law), $rounds rounds: 2 threads / 1 thread, and the 64x bed's cost per particle-step / the 2178 bed's (1 thread):"
+small_scaling=(); large_scaling=(); growth=()
+for round in $(seq "$rounds"); do
+  if [ $((round % 2)) -eq 1 ]; then
+    a=$(case_rate linear:1:1); b=$(case_rate linear:1:2); c=$(case_rate linear:64:1); d=$(case_rate linear:64:2)
+  else
+    d=$(case_rate linear:64:2); c=$(case_rate linear:64:1); b=$(case_rate linear:1:2); a=$(case_rate linear:1:1)
+  fi
+  if [ -z "$a" ] || [ -z "$b" ] || [ -z "$c" ] || [ -z "$d" ]; then
+    echo "bed_vs_lammps.sh: round $round of the scaling gave no rate ('$a' '$b' '$c' '$d')" >&2
+    exit 1
+  fi
+  small_scaling+=("$(awk -v x="$a" -v y="$b" 'BEGIN {printf "%.3f", y / x}')")
+  large_scaling+=("$(awk -v x="$c" -v y="$d" 'BEGIN {printf "%.3f", y / x}')")
+  growth+=("$(awk -v x="$a" -v y="$c" 'BEGIN {printf "%.3f", x / y}')")
+  echo "  round $round: 2178 bed $a / $b, 64x bed $c / $d M particle-steps/s (1 / 2 threads)"
+done
+read -r m lo hi < <(printf '%s\n' "${small_scaling[@]}" | median_of)
+echo "2 threads / 1 thread, 2178 bed: median $m (lowest $lo, highest $hi)"
+read -r m lo hi < <(printf '%s\n' "${large_scaling[@]}" | median_of)
+echo "2 threads / 1 thread, 64x bed: median $m (lowest $lo, highest $hi)"
+read -r m lo hi < <(printf '%s\n' "${growth[@]}" | median_of)
+echo "cost per particle-step, 64x bed / 2178 bed (1 thread): median $m (lowest $lo, highest $hi)"

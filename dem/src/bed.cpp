@@ -646,8 +646,8 @@ bool Bed::compute_forces(double history_dt, bool pairs_up_to_date, bool hot_pack
       // adjust_pair_shares). bed_bench linear:1:2, alternating rounds against the same build
       // with schedule(dynamic, 256), cells then in rows: even static shares 0.93 (the wall
       // contacts and the denser bottom of the bed fell to the first thread), cost-model shares
-      // 1.00, adjusted shares 1.06 (medians of 6-8 rounds); 2 threads against 1 thread then 1.75
-      // instead of 1.57.
+      // 1.00, adjusted shares 1.06 (medians of 6-8 rounds), within this VM's scatter; the
+      // threads' busy times in the pair phase 0.918 s and 0.920 s (docs/performance.md).
       const int thread = omp_get_thread_num(), threads = omp_get_num_threads();
       const bool balanced = pair_share.size() == static_cast<std::size_t>(threads) + 1;
       const std::size_t begin = balanced ? pair_share[thread] : share_of(thread, threads, pair_count);

@@ -180,12 +180,17 @@ TEST(Bed, DepositSettlesWithSmallOverlaps) {
   // exactly zero force and torques.
   const PairList& pairs = bed.pairs();
   std::size_t out_of_contact = 0;
+  // The loads are stored in the per-particle entry order: slot must be the inverse of entries.
   for (std::size_t k = 0; k < pairs.size(); ++k) {
+    for (std::uint32_t side : {0u, 1u})
+      ASSERT_EQ(pairs.entries[pairs.slot[2 * k + side]], 2 * k + side) << "pair " << k;
     ASSERT_EQ(pairs.engaged[k] != 0, pairs.state[k].in_contact) << "pair " << k;
     if (pairs.state[k].in_contact) continue;
     ++out_of_contact;
-    ASSERT_EQ(pairs.load[k][0].force.squaredNorm() + pairs.load[k][0].torque.squaredNorm() +
-                  pairs.load[k][1].force.squaredNorm() + pairs.load[k][1].torque.squaredNorm(),
+    const PairList::Load& on_i = pairs.load[pairs.slot[2 * k]];
+    const PairList::Load& on_j = pairs.load[pairs.slot[2 * k + 1]];
+    ASSERT_EQ(on_i.force.squaredNorm() + on_i.torque.squaredNorm() + on_j.force.squaredNorm() +
+                  on_j.torque.squaredNorm(),
               0.0)
         << "pair " << k;
   }
@@ -483,6 +488,32 @@ TEST(Bed, RestartFileErrorsNameTheFileAndWhatWasFound) {
     EXPECT_NE(std::string(e.what()).find("truncated at byte"), std::string::npos) << e.what();
   }
   std::filesystem::remove_all(dir);
+}
+
+TEST(Bed, PairSlotsInvertTheEntriesAndRefuseDamagedOnes) {
+  // Two pairs, (0, 1) and (1, 2): particle 0 holds side 0 of pair 0 (entry 0), particle 1 side 1
+  // of pair 0 and side 0 of pair 1 (entries 1, 2), particle 2 side 1 of pair 1 (entry 3). The
+  // entries of particle 1 in the other order put its loads the other way round.
+  PairList pairs;
+  pairs.i = {0, 1};
+  pairs.j = {1, 2};
+  pairs.first_entry = {0, 1, 3, 4};
+  pairs.entries = {0, 2, 1, 3};
+  ASSERT_TRUE(pairs.index_slots());
+  EXPECT_EQ(pairs.slot, (std::vector<std::uint32_t>{0, 2, 1, 3}));
+  // A damaged restart file: a side listed twice (and another not at all), a side beyond the
+  // pairs, first_entry not ending at the number of sides, first_entry decreasing.
+  for (const auto& [entries, first_entry] :
+       std::vector<std::pair<std::vector<std::uint32_t>, std::vector<std::uint32_t>>>{
+           {{0, 1, 1, 3}, {0, 1, 3, 4}},
+           {{0, 1, 2, 4}, {0, 1, 3, 4}},
+           {{0, 1, 2, 3}, {0, 1, 3, 3}},
+           {{0, 1, 2, 3}, {0, 3, 1, 4}}}) {
+    pairs.entries = entries;
+    pairs.first_entry = first_entry;
+    EXPECT_FALSE(pairs.index_slots()) << "entries " << ::testing::PrintToString(entries)
+                                      << ", first_entry " << ::testing::PrintToString(first_entry);
+  }
 }
 
 TEST(Bed, NeckCurveChangesByUnderTwoPercentWithTheMassScale) {

@@ -261,6 +261,24 @@ CONTACTCAL_INLINE void Bed::pack_hot(std::size_t p) {
              .mass = P.mass[p]};
 }
 
+bool PairList::index_slots() {
+  const std::size_t sides = 2 * size();
+  const std::size_t particles = first_entry.empty() ? 0 : first_entry.size() - 1;
+  if (entries.size() != sides || (sides > 0 && first_entry.empty())) return false;
+  if (!first_entry.empty() && (first_entry.front() != 0 || first_entry.back() != sides))
+    return false;
+  for (std::size_t p = 0; p < particles; ++p)
+    if (first_entry[p] > first_entry[p + 1]) return false;
+  constexpr std::uint32_t kUnset = std::numeric_limits<std::uint32_t>::max();
+  slot.assign(sides, kUnset);
+  for (std::size_t e = 0; e < sides; ++e) {
+    const std::uint32_t side = entries[e];
+    if (side >= sides || slot[side] != kUnset) return false;  // each side exactly once
+    slot[side] = static_cast<std::uint32_t>(e);
+  }
+  return true;
+}
+
 bool Bed::pairs_valid() const {
   const std::size_t n = particles_.size();
   if (built_at_.size() != n) return false;
@@ -405,8 +423,7 @@ void Bed::rebuild_pairs() {
     next.offset[k] = periodic_offset(P.position[next.i[k]], P.position[next.j[k]]);
   next.engaged.resize(count);
   for (std::size_t k = 0; k < count; ++k) next.engaged[k] = next.state[k].in_contact;
-  next.load.assign(count, {PairList::Load{Vec3<double>::Zero(), Vec3<double>::Zero()},
-                           PairList::Load{Vec3<double>::Zero(), Vec3<double>::Zero()}});
+  next.load.assign(2 * count, PairList::Load{Vec3<double>::Zero(), Vec3<double>::Zero()});
   // Per-particle entries in pair order, for the deterministic gather.
   next.first_entry.assign(n + 1, 0);
   for (std::size_t k = 0; k < count; ++k) {
@@ -422,6 +439,7 @@ void Bed::rebuild_pairs() {
       next.entries[fill[next.j[k]]++] = static_cast<std::uint32_t>(2 * k + 1);
     }
   }
+  next.index_slots();
   pairs_ = std::move(next);
   built_at_ = P.position;
   ++rebuilds_;
@@ -570,7 +588,8 @@ bool Bed::compute_forces(double history_dt, bool pairs_up_to_date, bool hot_pack
       const std::uint32_t* const second = pairs_.j.data();
       const Vec3<double>* const offset = pairs_.offset.data();
       ContactState<double>* const states = pairs_.state.data();
-      std::array<PairList::Load, 2>* const loads = pairs_.load.data();
+      PairList::Load* const loads = pairs_.load.data();
+      const std::uint32_t* const slot = pairs_.slot.data();
       std::uint8_t* const engaged = pairs_.engaged.data();
       const double range = pair_range, dt = history_dt, kelvin = temperature;
       // A pair that is not engaged keeps the zero forces of its last evaluation (or rebuild):
@@ -630,11 +649,13 @@ bool Bed::compute_forces(double history_dt, bool pairs_up_to_date, bool hot_pack
             const auto f = packed(g, kinematics, state, dt, kelvin, &moved);
             scatter_states<Law>(state, lane_states);
             for (int lane = 0; lane < kPackLanes; ++lane) {
-              auto& load = loads[pair[lane]];
-              load[0].force = lane_of(f.force_on_i, lane);
-              load[0].torque = lane_of(f.torque_on_i, lane);
-              load[1].force = -load[0].force;
-              load[1].torque = lane_of(f.torque_on_j, lane);
+              const std::size_t k = pair[lane];
+              PairList::Load& on_i = loads[slot[2 * k]];
+              PairList::Load& on_j = loads[slot[2 * k + 1]];
+              on_i.force = lane_of(f.force_on_i, lane);
+              on_i.torque = lane_of(f.torque_on_i, lane);
+              on_j.force = -on_i.force;
+              on_j.torque = lane_of(f.torque_on_j, lane);
               engaged[pair[lane]] = f.active.lane(lane);
             }
           }
@@ -666,11 +687,12 @@ bool Bed::compute_forces(double history_dt, bool pairs_up_to_date, bool hot_pack
                                                          b.predicted_velocity, b.predicted_spin);
         const auto moved = pair_evaluate.kinematics(g, a.velocity, a.spin, b.velocity, b.spin);
         const auto f = pair_evaluate(g, kinematics, state, dt, kelvin, &moved);
-        auto& load = loads[k];
-        load[0].force = f.force_on_i;
-        load[0].torque = f.torque_on_i;
-        load[1].force = -f.force_on_i;
-        load[1].torque = f.torque_on_j;
+        PairList::Load& on_i = loads[slot[2 * k]];
+        PairList::Load& on_j = loads[slot[2 * k + 1]];
+        on_i.force = f.force_on_i;
+        on_i.torque = f.torque_on_i;
+        on_j.force = -f.force_on_i;
+        on_j.torque = f.torque_on_j;
         engaged[k] = state.in_contact;
       }
       if (balanced) pair_busy_[static_cast<std::size_t>(thread)] = omp_get_wtime() - region_start;
@@ -688,8 +710,7 @@ bool Bed::compute_forces(double history_dt, bool pairs_up_to_date, bool hot_pack
     const Vec3<double>* const indenter_force = indenter_contacts_.force.data();
     const Vec3<double>* const indenter_torque = indenter_contacts_.torque.data();
     const std::uint32_t* const first_entry = pairs_.first_entry.data();
-    const std::uint32_t* const entries = pairs_.entries.data();
-    const std::array<PairList::Load, 2>* const loads = pairs_.load.data();
+    const PairList::Load* const loads = pairs_.load.data();
     Vec3<double>* const total_force = P.force.data();
     Vec3<double>* const total_torque = P.torque.data();
     const double* const inverse_mass = P.inverse_mass.data();
@@ -704,12 +725,10 @@ bool Bed::compute_forces(double history_dt, bool pairs_up_to_date, bool hot_pack
       // the particles from rolling into place and leaves the deposited layer about 6% thicker
       // (measured against the exported LAMMPS deck: 16.4 um against 15.5 um for 200 particles).
       if (drag > 0.0) force -= (drag * mass[p]) * predicted_velocity[p];
-      // No branch on the side (i or j), which is as good as random in pair order.
+      // The loads of p's pairs are side by side (PairList::load): no indirection, no branch.
       for (std::uint32_t e = first_entry[p]; e < first_entry[p + 1]; ++e) {
-        const std::uint32_t entry = entries[e];
-        const PairList::Load& load = loads[entry >> 1][entry & 1u];
-        force += load.force;
-        torque += load.torque;
+        force += loads[e].force;
+        torque += loads[e].torque;
       }
       total_force[p] = force;
       total_torque[p] = torque;
@@ -829,7 +848,7 @@ double Bed::lateral_stress() const {
   double virial = 0.0;
   for (std::size_t k = 0; k < pairs_.size(); ++k) {
     const Vec3<double> branch = P.position[pairs_.i[k]] - (P.position[pairs_.j[k]] + pairs_.offset[k]);
-    const Vec3<double>& force = pairs_.load[k][0].force;
+    const Vec3<double>& force = pairs_.load[pairs_.slot[2 * k]].force;
     virial += force.x() * branch.x() + force.y() * branch.y();
   }
   const double volume = box_ * box_ * layer_thickness();
@@ -986,7 +1005,8 @@ void Bed::save_state(std::vector<char>& out) const {
   // The file keeps three arrays (force on i, torque on i, torque on j); the force on j is -f_i.
   auto put_column = [&](int side, Vec3<double> PairList::Load::*field) {
     std::vector<Vec3<double>> column(pairs_.size());
-    for (std::size_t k = 0; k < pairs_.size(); ++k) column[k] = pairs_.load[k][side].*field;
+    for (std::size_t k = 0; k < pairs_.size(); ++k)
+      column[k] = pairs_.load[pairs_.slot[2 * k + side]].*field;
     put_vector(out, column);
   };
   put_column(0, &PairList::Load::force);
@@ -1054,13 +1074,15 @@ void Bed::load_state(binary_io::Reader& in) {
     throw InputError("restart file is inconsistent (array sizes differ)");
   // The force loop never rewrites a pair that is not engaged: its forces must be zero. Every file
   // this code writes has them zero; they are set to zero here so that no file can break that.
+  if (!pairs_.index_slots())
+    throw InputError("restart file is inconsistent (the per-particle pair entries)");
   pairs_.engaged.resize(pairs_.size());
-  pairs_.load.resize(pairs_.size());
+  pairs_.load.resize(2 * pairs_.size());
   for (std::size_t k = 0; k < pairs_.size(); ++k) {
     pairs_.engaged[k] = pairs_.state[k].in_contact;
     if (!pairs_.engaged[k]) force_on_i[k] = torque_on_i[k] = torque_on_j[k] = Vec3<double>::Zero();
-    pairs_.load[k] = {PairList::Load{force_on_i[k], torque_on_i[k]},
-                      PairList::Load{-force_on_i[k], torque_on_j[k]}};
+    pairs_.load[pairs_.slot[2 * k]] = {force_on_i[k], torque_on_i[k]};
+    pairs_.load[pairs_.slot[2 * k + 1]] = {-force_on_i[k], torque_on_j[k]};
   }
   forces_ready_ = flags & 4u;
   pair_share_rebuild_ = std::numeric_limits<std::size_t>::max();  // another list: rebalanced

@@ -177,13 +177,15 @@ struct PairList {
   std::vector<std::uint32_t> i, j;
   std::vector<Vec3<double>> offset;
   std::vector<ContactState<double>> state;
-  // The force and torque of the last evaluation on each body of a pair, side 0 on i and side 1 on
-  // j (force on j = -force on i), in one record: the per-particle gather reads one side of it
-  // with neither a branch on the side nor a second array.
+  // The force and torque of the last evaluation on each side of a pair (side 0 on i, side 1 on j;
+  // force on j = -force on i), in the order of `entries`: the loads on a particle are side by
+  // side, load[first_entry[p]] .. load[first_entry[p + 1] - 1], so that the gather sums them
+  // without an indirection; pair k writes its sides to load[slot[2 k]] and load[slot[2 k + 1]].
   struct Load {
     Vec3<double> force, torque;
   };
-  std::vector<std::array<Load, 2>> load;
+  std::vector<Load> load;
+  std::vector<std::uint32_t> slot;  // side 2 k + s of pair k -> its place in entries and load
   // state[k].in_contact, kept apart (one byte a pair) so that the force loop skips the pairs of
   // the skin that do not touch without reading their history or writing their forces: those are
   // zero already (an evaluation out of range gives zero, a rebuild starts at zero, a restart sets
@@ -192,6 +194,9 @@ struct PairList {
   // Per particle, the pairs it belongs to in pair order: entry = 2 * pair + (1 if it is j).
   std::vector<std::uint32_t> first_entry, entries;
   std::size_t size() const { return i.size(); }
+  // Fills `slot` from `entries`; false if entries and first_entry do not list each side of
+  // each pair exactly once (a damaged restart file).
+  bool index_slots();
 };
 
 // A particle's contact with a rigid body (base wall, indenter): one history per particle.

@@ -104,7 +104,9 @@ double largest_lane_difference(const Law& law, int steps, Regimes* regimes) {
       EXPECT_EQ(pack.sliding_yielded.lane(lane), one[lane].sliding_yielded);
       if (!e.active) ++regimes->out_of_range;
       if (one[lane].sliding_yielded) ++regimes->yielded;
-      if (one[lane].plastic_overlap >= 1e-7) ++regimes->plateau;
+      // On the plateau: delta_p at the cap delta_* of Eq. 13 (infinite without the plastic law).
+      if (one[lane].plastic_overlap >= (1.0 - 1e-9) * detail::sinter_cap<double>(law.normal))
+        ++regimes->plateau;
       compare3("force_on_i", lane_of(f.force_on_i, lane), e.force_on_i);
       compare3("torque_on_i", lane_of(f.torque_on_i, lane), e.torque_on_i);
       compare3("torque_on_j", lane_of(f.torque_on_j, lane), e.torque_on_j);
@@ -147,7 +149,7 @@ TEST(Pack, FullChapterLawOnFourLanesEqualsItOneContactAtATime) {
       EXPECT_GT(met.out_of_range, 100);
       EXPECT_GT(met.mixed_packs, 100);
       EXPECT_GT(met.yielded, 100);
-      EXPECT_GT(met.plateau, 100) << "delta_p must reach delta_* = 1e-7 m";
+      EXPECT_GT(met.plateau, 100) << "delta_p must reach delta_* (1e-7 m)";
     });
     EXPECT_TRUE(ran);
   }

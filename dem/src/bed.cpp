@@ -446,9 +446,10 @@ void Bed::rebuild_pairs() {
 }
 
 // Splits the pair list into contiguous thread shares of equal estimated work: an engaged pair
-// costs an evaluation (1), a pair of the skin out of contact a distance check (0.15), and each
-// thread also evaluates the base-wall contacts of its share of the particles (the wall loop's
-// split). Recomputed at each rebuild of the list, when its pairs change.
+// costs an evaluation (1), a pair of the skin out of contact a distance check (0.15, a guess that
+// adjust_pair_shares corrects from the measured times), and each thread also evaluates the
+// base-wall contacts of its share of the particles (the wall loop's split). Recomputed at each
+// rebuild of the list, when its pairs change.
 void Bed::balance_pair_shares() {
   const std::size_t pair_count = pairs_.size(), n = particles_.size();
   const auto threads = static_cast<std::size_t>(threads_);

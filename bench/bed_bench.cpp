@@ -11,7 +11,9 @@
 // (Bed::set_pair_packing), to measure what the packs gain.
 // --settled-8x gives a bed of 8 x 2178 particles deposited as such (bed_vs_lammps.sh makes it);
 // without it the 8x case is 2 x 2 copies stacked twice, whose upper half starts loose.
+#include <algorithm>
 #include <chrono>
+#include <cstdlib>
 #include <cmath>
 #include <filesystem>
 #include <fstream>
@@ -19,6 +21,7 @@
 #include <iostream>
 #include <sstream>
 #include <string>
+#include <vector>
 
 #include "contactcal/data/parameter_file.h"
 #include "contactcal/dem/stages.h"
@@ -169,8 +172,26 @@ int main(int argc, char** argv) {
       int nx, nz;
     };
     double linear_one_thread = 0.0;
-    for (const Case& k : {Case{"linear", 1, 1}, Case{"linear", 2, 2}, Case{"linear", 8, 1},
-                          Case{"chapter", 1, 1}, Case{"full", 1, 1}, Case{"full", 8, 1}}) {
+    std::vector<Case> cases{Case{"linear", 1, 1}, Case{"linear", 2, 2}, Case{"linear", 8, 1},
+                            Case{"chapter", 1, 1}, Case{"full", 1, 1}, Case{"full", 8, 1}};
+    // --only with a bed size the table does not have: nx x nx copies side by side, for a square
+    // number of copies (to see at which size the cost per particle-step grows).
+    if (!only.empty()) {
+      const auto first = only.find(':'), second = only.rfind(':');
+      const std::string law = only.substr(0, first);
+      const int copies = first != second ? std::atoi(only.substr(first + 1, second - first - 1).c_str()) : 0;
+      const int nx = static_cast<int>(std::lround(std::sqrt(std::max(copies, 0))));
+      const bool listed = std::any_of(cases.begin(), cases.end(), [&](const Case& k) {
+        return law == k.law && copies == k.nx * k.nx * k.nz;
+      });
+      if (!listed && nx >= 1 && nx * nx == copies &&
+          (law == "linear" || law == "chapter" || law == "full")) {
+        static std::string law_name;
+        law_name = law;
+        cases.push_back(Case{law_name.c_str(), nx, 1});
+      }
+    }
+    for (const Case& k : cases) {
       for (int threads : {1, 2}) {
         const int copies = k.nx * k.nx * k.nz;
         if (!only.empty() && only != std::string(k.law) + ":" + std::to_string(copies) + ":" +

@@ -28,6 +28,13 @@ out=build/bench/bed
 mkdir -p "$out"
 law=(--set normal.model=linear --set normal.stiffness=307.2 --set normal.damping=0.2057
      --set adhesion.model=none --set sinter.model=none)
+# A cached bed of an earlier restart format (the header names it) is deposited again.
+for cached in "$out/settled.bin" "$out/settled_8x.bin"; do
+  if [ -f "$cached" ] && [ "$(head -c 8 "$cached")" != "CCBEDRS3" ]; then
+    echo "$cached is of an earlier restart format: depositing it again" >&2
+    rm -f "$cached"
+  fi
+done
 if [ ! -f "$out/settled.bin" ]; then
   echo "depositing the 2178-particle bed (once; a few minutes)..." >&2
   rm -rf "$out/deposit"

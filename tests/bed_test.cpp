@@ -6,6 +6,7 @@
 #include <filesystem>
 #include <fstream>
 #include <iostream>
+#include <limits>
 #include <random>
 #include <thread>
 
@@ -174,27 +175,33 @@ TEST(Bed, DepositSettlesWithSmallOverlaps) {
   EXPECT_LT(bed.kinetic_energy() / 200.0, threshold);
   EXPECT_LT(bed.largest_overlap_ratio(), 0.01);
   EXPECT_GT(bed.coordination_number(), 3.0) << "not a packing";
-  // The force loop skips the pairs of the skin that are not engaged and relies on their stored
-  // forces being zero (an evaluation out of range gives zero): after a deposit, in which contacts
-  // opened and closed, the flag mirrors the histories and every pair out of contact carries
-  // exactly zero force and torques.
+  // The force loop skips the pairs of the skin that are not engaged (their forces are zero: an
+  // evaluation out of range gives zero) and adds each pair to its particles' totals in pair
+  // order: after a deposit, in which contacts opened and closed, the flag mirrors the histories,
+  // every pair out of contact carries exactly zero virial, and each particle's span is its first
+  // and last pair.
   const PairList& pairs = bed.pairs();
   std::size_t out_of_contact = 0;
-  // The loads are stored in the per-particle entry order: slot must be the inverse of entries.
+  // The stored sides are in the per-particle entry order: slot must be the inverse of entries.
   for (std::size_t k = 0; k < pairs.size(); ++k) {
     for (std::uint32_t side : {0u, 1u})
       ASSERT_EQ(pairs.entries[pairs.slot[2 * k + side]], 2 * k + side) << "pair " << k;
     ASSERT_EQ(pairs.engaged[k] != 0, pairs.state[k].in_contact) << "pair " << k;
     if (pairs.state[k].in_contact) continue;
     ++out_of_contact;
-    const PairList::Load& on_i = pairs.load[pairs.slot[2 * k]];
-    const PairList::Load& on_j = pairs.load[pairs.slot[2 * k + 1]];
-    ASSERT_EQ(on_i.force.squaredNorm() + on_i.torque.squaredNorm() + on_j.force.squaredNorm() +
-                  on_j.torque.squaredNorm(),
-              0.0)
-        << "pair " << k;
+    ASSERT_EQ(pairs.virial[k], 0.0) << "pair " << k;
   }
   EXPECT_GT(out_of_contact, 0u) << "no pair of the skin out of contact: nothing was checked";
+  for (std::size_t p = 0; p < bed.particles().size(); ++p) {
+    std::uint32_t first = std::numeric_limits<std::uint32_t>::max(), last = 0;
+    for (std::size_t k = 0; k < pairs.size(); ++k)
+      if (pairs.i[k] == p || pairs.j[k] == p) {
+        first = std::min(first, static_cast<std::uint32_t>(k));
+        last = static_cast<std::uint32_t>(k);
+      }
+    ASSERT_EQ(pairs.span[p].first, first) << "particle " << p;
+    ASSERT_EQ(pairs.span[p].last, last) << "particle " << p;
+  }
   // The snapshot and the restart file of the stage are there.
   EXPECT_TRUE(std::filesystem::exists(options.output / "vtk" / "bed_0000.vtu"));
   EXPECT_TRUE(std::filesystem::exists(run.last_restart));
@@ -472,7 +479,18 @@ TEST(Bed, RestartFileErrorsNameTheFileAndWhatWasFound) {
     FAIL() << "no error";
   } catch (const InputError& e) {
     EXPECT_NE(std::string(e.what()).find(bad.string()), std::string::npos) << e.what();
-    EXPECT_NE(std::string(e.what()).find("CCBEDRS2"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("CCBEDRS3"), std::string::npos) << e.what();
+  }
+  // A file of the previous format (the pair loads per pair, session 13 and before) is named as
+  // such, not as garbage.
+  { std::ofstream(bad, std::ios::binary) << "CCBEDRS2" << std::string(64, '\0'); }
+  try {
+    read_restart(bad);
+    FAIL() << "no error";
+  } catch (const InputError& e) {
+    EXPECT_EQ(std::string(e.what()),
+              bad.string() + ": a bed restart file of an earlier contactcal (format CCBEDRS2; "
+                             "this one reads CCBEDRS3): run its stages again from the start");
   }
   // A restart file cut short: the message says where and how many bytes were missing.
   BedRun run(bed_contact(), small_bed(20), {Stage::deposit});
@@ -491,24 +509,36 @@ TEST(Bed, RestartFileErrorsNameTheFileAndWhatWasFound) {
 }
 
 TEST(Bed, PairSlotsInvertTheEntriesAndRefuseDamagedOnes) {
-  // Two pairs, (0, 1) and (1, 2): particle 0 holds side 0 of pair 0 (entry 0), particle 1 side 1
-  // of pair 0 and side 0 of pair 1 (entries 1, 2), particle 2 side 1 of pair 1 (entry 3). The
-  // entries of particle 1 in the other order put its loads the other way round.
+  // Three pairs, (0, 1), (2, 1) and (1, 3): particle 0 holds side 0 of pair 0 (entry 0),
+  // particle 1 side 1 of pair 0, side 1 of pair 1 and side 0 of pair 2 (entries 1, 3, 4),
+  // particle 2 side 0 of pair 1 (entry 2), particle 3 side 1 of pair 2 (entry 5).
   PairList pairs;
-  pairs.i = {0, 1};
-  pairs.j = {1, 2};
-  pairs.first_entry = {0, 1, 3, 4};
-  pairs.entries = {0, 2, 1, 3};
+  pairs.i = {0, 2, 1};
+  pairs.j = {1, 1, 3};
+  pairs.first_entry = {0, 1, 4, 5, 6};
+  pairs.entries = {0, 1, 3, 4, 2, 5};
   ASSERT_TRUE(pairs.index_slots());
-  EXPECT_EQ(pairs.slot, (std::vector<std::uint32_t>{0, 2, 1, 3}));
+  EXPECT_EQ(pairs.slot, (std::vector<std::uint32_t>{0, 1, 4, 2, 3, 5}));
+  // Each particle's first and last pair, which decide whether one thread holds all its pairs.
+  ASSERT_EQ(pairs.span.size(), 4u);
+  EXPECT_EQ(pairs.span[0].first, 0u);
+  EXPECT_EQ(pairs.span[0].last, 0u);
+  EXPECT_EQ(pairs.span[1].first, 0u);
+  EXPECT_EQ(pairs.span[1].last, 2u);
+  EXPECT_EQ(pairs.span[3].first, 2u);
+  EXPECT_EQ(pairs.span[3].last, 2u);
   // A damaged restart file: a side listed twice (and another not at all), a side beyond the
-  // pairs, first_entry not ending at the number of sides, first_entry decreasing.
+  // pairs, first_entry not ending at the number of sides, first_entry decreasing, a particle's
+  // pairs out of pair order (the force loop adds them in pair order), a side on a particle that
+  // is not in the pair.
   for (const auto& [entries, first_entry] :
        std::vector<std::pair<std::vector<std::uint32_t>, std::vector<std::uint32_t>>>{
-           {{0, 1, 1, 3}, {0, 1, 3, 4}},
-           {{0, 1, 2, 4}, {0, 1, 3, 4}},
-           {{0, 1, 2, 3}, {0, 1, 3, 3}},
-           {{0, 1, 2, 3}, {0, 3, 1, 4}}}) {
+           {{0, 1, 3, 3, 2, 5}, {0, 1, 4, 5, 6}},
+           {{0, 1, 3, 6, 2, 5}, {0, 1, 4, 5, 6}},
+           {{0, 1, 3, 4, 2, 5}, {0, 1, 4, 5, 5}},
+           {{0, 1, 3, 4, 2, 5}, {0, 4, 1, 5, 6}},
+           {{0, 3, 1, 4, 2, 5}, {0, 1, 4, 5, 6}},
+           {{1, 0, 3, 4, 2, 5}, {0, 1, 4, 5, 6}}}) {
     pairs.entries = entries;
     pairs.first_entry = first_entry;
     EXPECT_FALSE(pairs.index_slots()) << "entries " << ::testing::PrintToString(entries)

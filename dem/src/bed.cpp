@@ -153,11 +153,10 @@ void Bed::set_physics(const StagePhysics& physics) {
 void Bed::add_particle(const Vec3<double>& centre, double radius) {
   const double m = config_.mass_scale * parameters_.particle.density * sphere_volume(radius);
   particles_.add(centre, radius, m);
-  for (BodyContacts* body : {&wall_, &indenter_contacts_}) {
-    body->state.emplace_back();
-    body->force.push_back(Vec3<double>::Zero());
-    body->torque.push_back(Vec3<double>::Zero());
-  }
+  wall_states_.emplace_back();
+  indenter_contacts_.state.emplace_back();
+  indenter_contacts_.force.push_back(Vec3<double>::Zero());
+  indenter_contacts_.torque.push_back(Vec3<double>::Zero());
   built_at_.clear();  // forces a rebuild
   forces_ready_ = false;
 }
@@ -232,6 +231,8 @@ void Bed::set_indenter(double radius, const Vec3<double>& centre) {
   indenter_radius_ = radius;
   indenter_centre_ = centre;
   for (auto& s : indenter_contacts_.state) s = ContactState<double>{};
+  for (auto* v : {&indenter_contacts_.force, &indenter_contacts_.torque})
+    std::fill(v->begin(), v->end(), Vec3<double>::Zero());
   forces_ready_ = false;
 }
 
@@ -275,6 +276,17 @@ bool PairList::index_slots() {
     const std::uint32_t side = entries[e];
     if (side >= sides || slot[side] != kUnset) return false;  // each side exactly once
     slot[side] = static_cast<std::uint32_t>(e);
+  }
+  // A particle's entries in pair order (the force loop's sums rely on it), each on its own side.
+  span.assign(particles, Span{kUnset, 0});
+  for (std::size_t p = 0; p < particles; ++p) {
+    for (std::uint32_t e = first_entry[p]; e < first_entry[p + 1]; ++e) {
+      const std::uint32_t pair = entries[e] / 2;
+      if (e > first_entry[p] && !(pair > entries[e - 1] / 2)) return false;
+      if ((entries[e] % 2 == 0 ? i[pair] : j[pair]) != p) return false;
+    }
+    if (first_entry[p] < first_entry[p + 1])
+      span[p] = {entries[first_entry[p]] / 2, entries[first_entry[p + 1] - 1] / 2};
   }
   return true;
 }
@@ -347,11 +359,10 @@ void Bed::rebuild_pairs() {
     permute(*v);
   for (auto* v : {&P.radius, &P.mass, &P.inverse_mass, &P.inverse_inertia}) permute(*v);
   permute(P.id);
-  for (BodyContacts* body : {&wall_, &indenter_contacts_}) {
-    permute(body->state);
-    permute(body->force);
-    permute(body->torque);
-  }
+  permute(wall_states_);
+  permute(indenter_contacts_.state);
+  permute(indenter_contacts_.force);
+  permute(indenter_contacts_.torque);
   {
     auto old_cells = cell_of;
     for (std::size_t k = 0; k < n; ++k) cell_of[k] = old_cells[members[k]];
@@ -424,6 +435,7 @@ void Bed::rebuild_pairs() {
   next.engaged.resize(count);
   for (std::size_t k = 0; k < count; ++k) next.engaged[k] = next.state[k].in_contact;
   next.load.assign(2 * count, PairList::Load{Vec3<double>::Zero(), Vec3<double>::Zero()});
+  next.virial.assign(count, 0.0);
   // Per-particle entries in pair order, for the deterministic gather.
   next.first_entry.assign(n + 1, 0);
   for (std::size_t k = 0; k < count; ++k) {
@@ -460,7 +472,7 @@ void Bed::balance_pair_shares() {
     if (base_wall_)
       for (std::size_t p = share_of(static_cast<int>(t), threads_, n);
            p < share_of(static_cast<int>(t) + 1, threads_, n); ++p)
-        wall_cost[t] += wall_.state[p].in_contact ? 1.0 : 0.0;
+        wall_cost[t] += wall_states_[p].in_contact ? 1.0 : 0.0;
     total += wall_cost[t];
   }
   for (std::size_t k = 0; k < pair_count; ++k) total += pairs_.engaged[k] ? 1.0 : kSkinPairCost;
@@ -497,6 +509,19 @@ void Bed::adjust_pair_shares() {
   }
 }
 
+bool Bed::pair_loop_takes_packs() const {
+#if defined(CONTACTCAL_PACKED_PAIR_LOOP)
+  bool packs = false;
+  with_loop_law(pair_law_, [&](const auto& law) {
+    using Law = std::decay_t<decltype(law)>;
+    packs = has_packed_form<Law> && gains_from_packing<Law> && pair_packing_;
+  });
+  return packs;
+#else
+  return false;
+#endif
+}
+
 bool Bed::compute_forces(double history_dt, bool pairs_up_to_date, bool hot_packed,
                          double half_kick) {
   if (!pairs_up_to_date) {
@@ -518,22 +543,34 @@ bool Bed::compute_forces(double history_dt, bool pairs_up_to_date, bool hot_pack
 
   hot_.resize(n);
   pair_busy_.assign(static_cast<std::size_t>(threads_), 0.0);
+  const bool takes_packs = pair_loop_takes_packs();
 #pragma omp parallel num_threads(threads_)
   {
+    const bool pair_packs = takes_packs;
     const double region_start = omp_get_wtime();
+    const int thread = omp_get_thread_num(), threads = omp_get_num_threads();
+    // The pair loop's shares: balanced (balance_pair_shares), or equal if the run-time gave
+    // another number of threads. Where a share holds all of a particle's pairs, its thread adds
+    // their forces to the particle's totals directly; where two shares hold some, both store
+    // those sides (PairList::load) and the last pass sums them (the packed loop: all particles).
+    const bool balanced = pair_share.size() == static_cast<std::size_t>(threads) + 1;
+    const auto boundary = [&](int t) {
+      return balanced ? pair_share[static_cast<std::size_t>(t)] : share_of(t, threads, pair_count);
+    };
     if (!hot_packed) {
 #pragma omp for schedule(static)
       for (std::size_t p = 0; p < n; ++p) pack_hot(p);
     }
-    // Base wall z = 0 and the indenter: one history per particle. First and without a barrier:
-    // a thread done with its wall contacts starts on its pairs, whose share allows for them. The
-    // pair loop touches none of the wall's data; its barrier waits for both.
+    // Base wall z = 0, the indenter, gravity and drag: each particle's totals start from them,
+    // before the pair loop adds to them (one history per particle and body).
+    const Vec3<double> gravity(0.0, 0.0, -physics_.gravity);
+    const double drag = physics_.background_damping;
     with_loop_law(wall_law_, [&](const auto& wall_evaluate) CONTACTCAL_FLATTEN {
       // The packed records and local pointers, as in the pair loop.
       const HotBody* const hot = hot_.data();
-      ContactState<double>* const wall_states = wall_.state.data();
-      Vec3<double>* const wall_force = wall_.force.data();
-      Vec3<double>* const wall_torque = wall_.torque.data();
+      Vec3<double>* const total_force = P.force.data();
+      Vec3<double>* const total_torque = P.torque.data();
+      ContactState<double>* const wall_states = wall_states_.data();
       ContactState<double>* const indenter_states = indenter_contacts_.state.data();
       Vec3<double>* const indenter_force = indenter_contacts_.force.data();
       Vec3<double>* const indenter_torque = indenter_contacts_.torque.data();
@@ -541,10 +578,10 @@ bool Bed::compute_forces(double history_dt, bool pairs_up_to_date, bool hot_pack
       const double indenter_radius = indenter_radius_;
       const Vec3<double> indenter_centre = indenter_centre_, indenter_velocity = indenter_velocity_;
       const double range = wall_range, dt = history_dt, kelvin = temperature;
-      const int thread = omp_get_thread_num(), threads = omp_get_num_threads();
       const std::size_t wall_end = share_of(thread + 1, threads, n);
       for (std::size_t p = share_of(thread, threads, n); p < wall_end; ++p) {
         const HotBody& body = hot[p];
+        Vec3<double> wall_force = zero, wall_torque = zero;
         auto& state = wall_states[p];
         if (base_wall && (state.in_contact || body.radius - body.position.z() > -range)) {
           const auto g = base_wall_geometry(body.position, body.radius, body.mass);
@@ -552,53 +589,75 @@ bool Bed::compute_forces(double history_dt, bool pairs_up_to_date, bool hot_pack
                                                            body.predicted_spin, zero, zero);
           const auto moved = wall_evaluate.kinematics(g, body.velocity, body.spin, zero, zero);
           const auto f = wall_evaluate(g, kinematics, state, dt, kelvin, &moved);
-          wall_force[p] = f.force_on_i;
-          wall_torque[p] = f.torque_on_i;
-        } else {
-          wall_force[p] = wall_torque[p] = zero;
+          wall_force = f.force_on_i;
+          wall_torque = f.torque_on_i;
         }
-        auto& touch = indenter_states[p];
-        indenter_force[p] = indenter_torque[p] = zero;
-        if (!indenter) continue;
-        const Vec3<double> image = body.position + periodic_offset(indenter_centre, body.position);
-        const double reach = body.radius + indenter_radius + range;
-        if (!touch.in_contact && (image - indenter_centre).squaredNorm() >= reach * reach) continue;
-        // The indenter is the parameter file's counterpart surface: the particle-wall model.
-        auto g = sphere_sphere_geometry(image, body.radius, body.mass, indenter_centre,
-                                        indenter_radius, body.mass);
-        g.effective_mass = body.mass;  // the indenter is rigid and of infinite mass
-        const auto kinematics = wall_evaluate.kinematics(g, body.predicted_velocity,
-                                                         body.predicted_spin, indenter_velocity, zero);
-        const auto moved =
-            wall_evaluate.kinematics(g, body.velocity, body.spin, indenter_velocity, zero);
-        const auto f = wall_evaluate(g, kinematics, touch, dt, kelvin, &moved);
-        indenter_force[p] = f.force_on_i;
-        indenter_torque[p] = f.torque_on_i;
+        Vec3<double> on_indenter_force = zero, on_indenter_torque = zero;
+        if (indenter) {
+          auto& touch = indenter_states[p];
+          const Vec3<double> image = body.position + periodic_offset(indenter_centre, body.position);
+          const double reach = body.radius + indenter_radius + range;
+          if (touch.in_contact || (image - indenter_centre).squaredNorm() < reach * reach) {
+            // The indenter is the parameter file's counterpart surface: the particle-wall model.
+            auto g = sphere_sphere_geometry(image, body.radius, body.mass, indenter_centre,
+                                            indenter_radius, body.mass);
+            g.effective_mass = body.mass;  // the indenter is rigid and of infinite mass
+            const auto kinematics = wall_evaluate.kinematics(
+                g, body.predicted_velocity, body.predicted_spin, indenter_velocity, zero);
+            const auto moved =
+                wall_evaluate.kinematics(g, body.velocity, body.spin, indenter_velocity, zero);
+            const auto f = wall_evaluate(g, kinematics, touch, dt, kelvin, &moved);
+            on_indenter_force = f.force_on_i;
+            on_indenter_torque = f.torque_on_i;
+          }
+          indenter_force[p] = on_indenter_force;
+          indenter_torque[p] = on_indenter_torque;
+        }
+        Vec3<double> force = body.mass * gravity + wall_force + on_indenter_force;
+        // Drag on the translation only, as LAMMPS's fix viscous: a drag on the spin as well keeps
+        // the particles from rolling into place and leaves the deposited layer about 6% thicker
+        // (measured against the exported LAMMPS deck: 16.4 um against 15.5 um for 200 particles).
+        if (drag > 0.0) force -= (drag * body.mass) * body.predicted_velocity;
+        total_force[p] = force;
+        total_torque[p] = wall_torque + on_indenter_torque;
       }
     });
+    // The pair loop adds to the totals of particles of other threads' shares.
+    if (threads > 1) {
+#pragma omp barrier
+    }
 
     // The law compiled for its sub-models, nothing for the slots that are off
     // (ContactModel::with_fixed_slots), and flattened as ContactModel::evaluate is: left to its
     // heuristics, GCC calls Eigen's small functions out of line part-way through the loop.
     with_loop_law(pair_law_, [&](const auto& pair_evaluate) CONTACTCAL_FLATTEN {
-      // The arrays as local pointers, kept in registers: read through the vectors, their data
-      // pointers would be loaded again after every store of an Eigen packet or a byte (types that
-      // may alias anything).
+      // The arrays as local pointers, kept in registers: read through the vectors (or captured
+      // from outside the lambda), they would be loaded again after every store of an Eigen packet
+      // or a byte (types that may alias anything).
+      Vec3<double>* const total_force = P.force.data();
+      Vec3<double>* const total_torque = P.torque.data();
+      const PairList::Span* const span = pairs_.span.data();
+      PairList::Load* const loads = pairs_.load.data();
+      std::uint8_t* const engaged = pairs_.engaged.data();
       const HotBody* const hot = hot_.data();
       const std::uint32_t* const first = pairs_.i.data();
       const std::uint32_t* const second = pairs_.j.data();
       const Vec3<double>* const offset = pairs_.offset.data();
       ContactState<double>* const states = pairs_.state.data();
-      PairList::Load* const loads = pairs_.load.data();
       const std::uint32_t* const slot = pairs_.slot.data();
-      std::uint8_t* const engaged = pairs_.engaged.data();
+      double* const virial = pairs_.virial.data();
       const double range = pair_range, dt = history_dt, kelvin = temperature;
-      // A pair that is not engaged keeps the zero forces of its last evaluation (or rebuild):
-      // it is passed over unless it has come within reach (image: j's periodic image).
+      // A pair that is not engaged has zero forces (its last evaluation was out of range, or it
+      // is new): it is passed over unless it has come within reach (image: j's periodic image).
       const auto passed_over = [&](std::size_t k, const HotBody& a, const HotBody& b,
                                    const Vec3<double>& image) {
         const double reach = a.radius + b.radius + range;
         return !engaged[k] && (a.position - image).squaredNorm() >= reach * reach;
+      };
+      // f_i . l_ij over x and y, for lateral_stress (l_ij = x_i - image of x_j).
+      const auto virial_of = [](const Vec3<double>& force, const Vec3<double>& centre,
+                                const Vec3<double>& image) {
+        return force.x() * (centre.x() - image.x()) + force.y() * (centre.y() - image.y());
       };
 #if defined(CONTACTCAL_PACKED_PAIR_LOOP)
       using Law = std::decay_t<decltype(pair_evaluate)>;
@@ -606,6 +665,7 @@ bool Bed::compute_forces(double history_dt, bool pairs_up_to_date, bool hot_pack
         // kPackLanes pairs at a time (contact/pack.h): the same law, evaluate_contact on packs.
         // Each block of the list collects its engaged pairs, then evaluates them in packs; a last
         // partial pack repeats its last pair, whose lanes then compute and store the same numbers.
+        // Blocks are taken dynamically, so every side is stored and summed in the last pass.
         const auto packed = packed_law(pair_evaluate);
         constexpr std::size_t kBlock = 256;
         const std::size_t blocks = (pair_count + kBlock - 1) / kBlock;
@@ -657,7 +717,9 @@ bool Bed::compute_forces(double history_dt, bool pairs_up_to_date, bool hot_pack
               on_i.torque = lane_of(f.torque_on_i, lane);
               on_j.force = -on_i.force;
               on_j.torque = lane_of(f.torque_on_j, lane);
-              engaged[pair[lane]] = f.active.lane(lane);
+              engaged[k] = f.active.lane(lane);
+              const Vec3<double> image = j_of(lane).position + offset[k];
+              virial[k] = engaged[k] ? virial_of(on_i.force, i_of(lane).position, image) : 0.0;
             }
           }
         }
@@ -670,14 +732,16 @@ bool Bed::compute_forces(double history_dt, bool pairs_up_to_date, bool hot_pack
       // contacts and the denser bottom of the bed fell to the first thread), cost-model shares
       // 1.00, adjusted shares 1.06 (medians of 6-8 rounds), within this VM's scatter; the
       // threads' busy times in the pair phase 0.918 s and 0.920 s (docs/performance.md).
-      const int thread = omp_get_thread_num(), threads = omp_get_num_threads();
-      const bool balanced = pair_share.size() == static_cast<std::size_t>(threads) + 1;
-      const std::size_t begin = balanced ? pair_share[thread] : share_of(thread, threads, pair_count);
-      const std::size_t end =
-          balanced ? pair_share[thread + 1] : share_of(thread + 1, threads, pair_count);
+      const std::size_t begin = boundary(thread), end = boundary(thread + 1);
+      // Whether all of p's pairs are in this share: then no other thread touches p's totals.
+      const bool whole_list = begin == 0 && end == pair_count;
+      const auto own = [&](std::uint32_t p) {
+        return whole_list || (span[p].first >= begin && span[p].last < end);
+      };
       for (std::size_t k = begin; k < end; ++k) {
-        const HotBody& a = hot[first[k]];
-        const HotBody& b = hot[second[k]];
+        const std::uint32_t i = first[k], j = second[k];
+        const HotBody& a = hot[i];
+        const HotBody& b = hot[j];
         const Vec3<double> image = b.position + offset[k];
         if (passed_over(k, a, b, image)) continue;
         ContactState<double>& state = states[k];
@@ -688,53 +752,66 @@ bool Bed::compute_forces(double history_dt, bool pairs_up_to_date, bool hot_pack
                                                          b.predicted_velocity, b.predicted_spin);
         const auto moved = pair_evaluate.kinematics(g, a.velocity, a.spin, b.velocity, b.spin);
         const auto f = pair_evaluate(g, kinematics, state, dt, kelvin, &moved);
-        PairList::Load& on_i = loads[slot[2 * k]];
-        PairList::Load& on_j = loads[slot[2 * k + 1]];
-        on_i.force = f.force_on_i;
-        on_i.torque = f.torque_on_i;
-        on_j.force = -f.force_on_i;
-        on_j.torque = f.torque_on_j;
+        // In pair order onto each total, or stored for the last pass: the same sums either way.
+        if (own(i)) {
+          total_force[i] += f.force_on_i;
+          total_torque[i] += f.torque_on_i;
+        } else {
+          // Field by field: written as Load{...} temporaries, session 13's pair loop took 100 M
+          // more instructions (callgrind, docs/performance.md).
+          PairList::Load& on_i = loads[slot[2 * k]];
+          on_i.force = f.force_on_i;
+          on_i.torque = f.torque_on_i;
+        }
+        if (own(j)) {
+          total_force[j] -= f.force_on_i;
+          total_torque[j] += f.torque_on_j;
+        } else {
+          PairList::Load& on_j = loads[slot[2 * k + 1]];
+          on_j.force = -f.force_on_i;
+          on_j.torque = f.torque_on_j;
+        }
         engaged[k] = state.in_contact;
+        virial[k] = state.in_contact ? virial_of(f.force_on_i, a.position, image) : 0.0;
       }
       if (balanced) pair_busy_[static_cast<std::size_t>(thread)] = omp_get_wtime() - region_start;
 #pragma omp barrier
     });
 
-    // Gather in pair order: the sums do not depend on the thread count.
-    const Vec3<double> gravity(0.0, 0.0, -physics_.gravity);
-    const double drag = physics_.background_damping;
-    // Local pointers, as in the pair loop.
-    const double* const mass = P.mass.data();
-    const Vec3<double>* const predicted_velocity = P.predicted_velocity.data();
-    const Vec3<double>* const wall_force = wall_.force.data();
-    const Vec3<double>* const wall_torque = wall_.torque.data();
-    const Vec3<double>* const indenter_force = indenter_contacts_.force.data();
-    const Vec3<double>* const indenter_torque = indenter_contacts_.torque.data();
-    const std::uint32_t* const first_entry = pairs_.first_entry.data();
+    // The sides stored for the particles whose pairs two threads share (all, after the packed
+    // loop), summed in entry order, which is pair order; then velocity Verlet's closing half kick
+    // (step()) in the same pass. A stored side counts if its pair is engaged: it was evaluated in
+    // this step (a pair out of contact contributes zero anyway).
+    const PairList::Span* const span = pairs_.span.data();
     const PairList::Load* const loads = pairs_.load.data();
+    const std::uint8_t* const engaged = pairs_.engaged.data();
     Vec3<double>* const total_force = P.force.data();
     Vec3<double>* const total_torque = P.torque.data();
+    const auto shared = [&](std::size_t p) {
+      if (pair_packs) return true;
+      for (int t = 1; t < threads; ++t)
+        if (span[p].first < boundary(t) && boundary(t) <= span[p].last) return true;
+      return false;
+    };
+    const std::uint32_t* const first_entry = pairs_.first_entry.data();
+    const std::uint32_t* const entries = pairs_.entries.data();
     const double* const inverse_mass = P.inverse_mass.data();
     const double* const inverse_inertia = P.inverse_inertia.data();
     Vec3<double>* const velocity = P.velocity.data();
     Vec3<double>* const spin = P.spin.data();
 #pragma omp for schedule(static) reduction(&& : finite)
     for (std::size_t p = 0; p < n; ++p) {
-      Vec3<double> force = mass[p] * gravity + wall_force[p] + indenter_force[p];
-      Vec3<double> torque = wall_torque[p] + indenter_torque[p];
-      // Drag on the translation only, as LAMMPS's fix viscous: a drag on the spin as well keeps
-      // the particles from rolling into place and leaves the deposited layer about 6% thicker
-      // (measured against the exported LAMMPS deck: 16.4 um against 15.5 um for 200 particles).
-      if (drag > 0.0) force -= (drag * mass[p]) * predicted_velocity[p];
-      // The loads of p's pairs are side by side (PairList::load): no indirection, no branch.
-      for (std::uint32_t e = first_entry[p]; e < first_entry[p + 1]; ++e) {
-        force += loads[e].force;
-        torque += loads[e].torque;
+      Vec3<double> force = total_force[p], torque = total_torque[p];
+      if (shared(p)) {
+        for (std::uint32_t e = first_entry[p]; e < first_entry[p + 1]; ++e) {
+          if (!engaged[entries[e] / 2]) continue;
+          force += loads[e].force;
+          torque += loads[e].torque;
+        }
+        total_force[p] = force;
+        total_torque[p] = torque;
       }
-      total_force[p] = force;
-      total_torque[p] = torque;
       if (half_kick > 0.0) {
-        // Velocity Verlet's closing half kick (step()), in the same pass over the particles.
         velocity[p] += (half_kick * inverse_mass[p]) * force;
         spin[p] += (half_kick * inverse_inertia[p]) * torque;
         finite = finite && std::isfinite(velocity[p].squaredNorm());
@@ -845,13 +922,8 @@ void Bed::relax_lateral_stress() {
 }
 
 double Bed::lateral_stress() const {
-  const auto& P = particles_;
   double virial = 0.0;
-  for (std::size_t k = 0; k < pairs_.size(); ++k) {
-    const Vec3<double> branch = P.position[pairs_.i[k]] - (P.position[pairs_.j[k]] + pairs_.offset[k]);
-    const Vec3<double>& force = pairs_.load[pairs_.slot[2 * k]].force;
-    virial += force.x() * branch.x() + force.y() * branch.y();
-  }
+  for (std::size_t k = 0; k < pairs_.size(); ++k) virial += pairs_.virial[k];
   const double volume = box_ * box_ * layer_thickness();
   return volume > 0.0 ? virial / (2.0 * volume) : 0.0;
 }
@@ -1003,24 +1075,16 @@ void Bed::save_state(std::vector<char>& out) const {
   put_vector(out, pairs_.j);
   put_vector(out, pairs_.offset);
   put_vector(out, pairs_.state);
-  // The file keeps three arrays (force on i, torque on i, torque on j); the force on j is -f_i.
-  auto put_column = [&](int side, Vec3<double> PairList::Load::*field) {
-    std::vector<Vec3<double>> column(pairs_.size());
-    for (std::size_t k = 0; k < pairs_.size(); ++k)
-      column[k] = pairs_.load[pairs_.slot[2 * k + side]].*field;
-    put_vector(out, column);
-  };
-  put_column(0, &PairList::Load::force);
-  put_column(0, &PairList::Load::torque);
-  put_column(1, &PairList::Load::torque);
+  // The particles' totals above hold the pair forces of the last evaluation; of them per pair
+  // only what lateral_stress() reads.
+  put_vector(out, pairs_.virial);
   put_vector(out, pairs_.first_entry);
   put_vector(out, pairs_.entries);
   put_vector(out, built_at_);
-  for (const BodyContacts* body : {&wall_, &indenter_contacts_}) {
-    put_vector(out, body->state);
-    put_vector(out, body->force);
-    put_vector(out, body->torque);
-  }
+  put_vector(out, wall_states_);
+  put_vector(out, indenter_contacts_.state);
+  put_vector(out, indenter_contacts_.force);
+  put_vector(out, indenter_contacts_.torque);
   put_vector(out, neck_reference_);
 }
 
@@ -1053,37 +1117,32 @@ void Bed::load_state(binary_io::Reader& in) {
   get_vector(in, pairs_.j);
   get_vector(in, pairs_.offset);
   get_vector(in, pairs_.state);
-  std::vector<Vec3<double>> force_on_i, torque_on_i, torque_on_j;
-  get_vector(in, force_on_i);
-  get_vector(in, torque_on_i);
-  get_vector(in, torque_on_j);
+  get_vector(in, pairs_.virial);
   get_vector(in, pairs_.first_entry);
   get_vector(in, pairs_.entries);
   get_vector(in, built_at_);
-  for (BodyContacts* body : {&wall_, &indenter_contacts_}) {
-    get_vector(in, body->state);
-    get_vector(in, body->force);
-    get_vector(in, body->torque);
-  }
+  get_vector(in, wall_states_);
+  get_vector(in, indenter_contacts_.state);
+  get_vector(in, indenter_contacts_.force);
+  get_vector(in, indenter_contacts_.torque);
   get_vector(in, neck_reference_);
   const std::size_t n = P.size();
-  if (P.velocity.size() != n || wall_.state.size() != n || indenter_contacts_.state.size() != n ||
+  if (P.velocity.size() != n || wall_states_.size() != n || indenter_contacts_.state.size() != n ||
+      indenter_contacts_.force.size() != n || indenter_contacts_.torque.size() != n ||
       pairs_.first_entry.size() != (pairs_.size() ? n + 1 : pairs_.first_entry.size()) ||
       pairs_.j.size() != pairs_.size() || pairs_.offset.size() != pairs_.size() ||
-      pairs_.state.size() != pairs_.size() || force_on_i.size() != pairs_.size() ||
-      torque_on_i.size() != pairs_.size() || torque_on_j.size() != pairs_.size())
+      pairs_.state.size() != pairs_.size() || pairs_.virial.size() != pairs_.size())
     throw InputError("restart file is inconsistent (array sizes differ)");
-  // The force loop never rewrites a pair that is not engaged: its forces must be zero. Every file
-  // this code writes has them zero; they are set to zero here so that no file can break that.
+  for (std::size_t k = 0; k < pairs_.size(); ++k)
+    if (pairs_.i[k] >= n || pairs_.j[k] >= n || pairs_.i[k] == pairs_.j[k])
+      throw InputError("restart file is inconsistent (a pair of particles that do not exist)");
   if (!pairs_.index_slots())
     throw InputError("restart file is inconsistent (the per-particle pair entries)");
   pairs_.engaged.resize(pairs_.size());
-  pairs_.load.resize(2 * pairs_.size());
+  pairs_.load.assign(2 * pairs_.size(), PairList::Load{Vec3<double>::Zero(), Vec3<double>::Zero()});
   for (std::size_t k = 0; k < pairs_.size(); ++k) {
     pairs_.engaged[k] = pairs_.state[k].in_contact;
-    if (!pairs_.engaged[k]) force_on_i[k] = torque_on_i[k] = torque_on_j[k] = Vec3<double>::Zero();
-    pairs_.load[pairs_.slot[2 * k]] = {force_on_i[k], torque_on_i[k]};
-    pairs_.load[pairs_.slot[2 * k + 1]] = {-force_on_i[k], torque_on_j[k]};
+    if (!pairs_.engaged[k]) pairs_.virial[k] = 0.0;  // as the force loop leaves it
   }
   forces_ready_ = flags & 4u;
   pair_share_rebuild_ = std::numeric_limits<std::size_t>::max();  // another list: rebalanced

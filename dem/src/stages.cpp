@@ -338,7 +338,8 @@ void write_pvd(const std::filesystem::path& path, const std::vector<double>& tim
 // ---- restart files ----------------------------------------------------------------------------
 
 namespace {
-constexpr char kMagic[8] = {'C', 'C', 'B', 'E', 'D', 'R', 'S', '2'};  // 2: box side saved
+// 2: box side saved; 3: per pair the virial instead of the loads, no base-wall loads
+constexpr char kMagic[8] = {'C', 'C', 'B', 'E', 'D', 'R', 'S', '3'};
 }
 
 void write_restart(const std::filesystem::path& path, const BedRun& run) {
@@ -368,9 +369,12 @@ BedRun read_restart(const std::filesystem::path& path) {
   if (!file) throw InputError(path.string() + ": cannot read the restart file");
   const std::string bytes((std::istreambuf_iterator<char>(file)), std::istreambuf_iterator<char>());
   Reader in{bytes.data(), bytes.data(), bytes.data() + bytes.size()};
+  if (bytes.size() >= 8 && bytes.compare(0, 8, "CCBEDRS2") == 0)
+    throw InputError(path.string() + ": a bed restart file of an earlier contactcal (format "
+                     "CCBEDRS2; this one reads CCBEDRS3): run its stages again from the start");
   if (bytes.size() < 8 || std::memcmp(in.cursor, kMagic, 8) != 0)
     throw InputError(path.string() + ": not a contactcal bed restart file: expected the header "
-                     "CCBEDRS2, found \"" + bytes.substr(0, std::min<std::size_t>(8, bytes.size())) + "\"");
+                     "CCBEDRS3, found \"" + bytes.substr(0, std::min<std::size_t>(8, bytes.size())) + "\"");
   in.cursor += 8;
   try {
     std::string parameters_json;

@@ -177,15 +177,25 @@ struct PairList {
   std::vector<std::uint32_t> i, j;
   std::vector<Vec3<double>> offset;
   std::vector<ContactState<double>> state;
-  // The force and torque of the last evaluation on each side of a pair (side 0 on i, side 1 on j;
-  // force on j = -force on i), in the order of `entries`: the loads on a particle are side by
-  // side, load[first_entry[p]] .. load[first_entry[p + 1] - 1], so that the gather sums them
-  // without an indirection; pair k writes its sides to load[slot[2 k]] and load[slot[2 k + 1]].
+  // The force loop adds a pair's force and torques to its particles' totals directly, in pair
+  // order, where one thread evaluates all of a particle's pairs. A particle whose pairs two
+  // threads share gets its sides stored here instead (side 0 on i, side 1 on j; force on j =
+  // -force on i), in the order of `entries` (load[first_entry[p]] .. load[first_entry[p + 1] -
+  // 1]), and summed after the loop in that order: the same sums in the same order either way.
+  // A side is valid only in the step that wrote it, for a pair engaged after that step.
   struct Load {
     Vec3<double> force, torque;
   };
   std::vector<Load> load;
   std::vector<std::uint32_t> slot;  // side 2 k + s of pair k -> its place in entries and load
+  // The first and the last pair of each particle (from `entries`); first > last: no pair.
+  struct Span {
+    std::uint32_t first, last;
+  };
+  std::vector<Span> span;
+  // Per pair, f_i . l_ij over x and y of its last evaluation [N m] (l_ij: branch from j's image
+  // to i; 0 out of contact), for Bed::lateral_stress.
+  std::vector<double> virial;
   // state[k].in_contact, kept apart (one byte a pair) so that the force loop skips the pairs of
   // the skin that do not touch without reading their history or writing their forces: those are
   // zero already (an evaluation out of range gives zero, a rebuild starts at zero, a restart sets
@@ -194,12 +204,13 @@ struct PairList {
   // Per particle, the pairs it belongs to in pair order: entry = 2 * pair + (1 if it is j).
   std::vector<std::uint32_t> first_entry, entries;
   std::size_t size() const { return i.size(); }
-  // Fills `slot` from `entries`; false if entries and first_entry do not list each side of
-  // each pair exactly once (a damaged restart file).
+  // Fills `slot` and `span` from `entries`; false if entries and first_entry do not list each
+  // side of each pair exactly once, in pair order per particle (a damaged restart file).
   bool index_slots();
 };
 
-// A particle's contact with a rigid body (base wall, indenter): one history per particle.
+// A particle's contacts with the indenter: one history per particle, and the force and torque
+// of the last evaluation (the indentation load is their sum).
 struct BodyContacts {
   std::vector<ContactState<double>> state;
   std::vector<Vec3<double>> force, torque;  // on the particle, last evaluation
@@ -298,6 +309,8 @@ class Bed {
   // finite.
   bool compute_forces(double history_dt, bool pairs_up_to_date, bool hot_packed,
                       double half_kick = 0.0);
+  // Whether the pair loop takes the law kPackLanes pairs at a time (set_pair_packing).
+  bool pair_loop_takes_packs() const;
   void balance_pair_shares();
   void adjust_pair_shares();
   void pack_hot(std::size_t p);
@@ -332,7 +345,8 @@ class Bed {
   std::size_t pair_share_rebuild_ = std::numeric_limits<std::size_t>::max();
   std::vector<double> pair_busy_;  // per thread: seconds to the end of its pairs, last step
   std::vector<Vec3<double>> built_at_;  // positions at the last rebuild
-  BodyContacts wall_, indenter_contacts_;
+  std::vector<ContactState<double>> wall_states_;  // base wall: one history per particle
+  BodyContacts indenter_contacts_;
   std::vector<std::uint64_t> neck_reference_;  // sorted id keys (mark_neck_reference)
   bool indenter_ = false;
   double indenter_radius_ = 0.0;

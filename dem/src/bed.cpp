@@ -63,6 +63,81 @@ ContactGeometry<double> base_wall_geometry(const Vec3<double>& centre, double ra
   return sphere_wall_geometry(centre, radius, mass, Vec3<double>::Zero().eval(),
                               Vec3<double>::UnitZ().eval());
 }
+
+// The shift to add to `to` that brings it to its periodic image nearest `from` (x and y).
+CONTACTCAL_INLINE Vec3<double> nearest_image_shift(const Vec3<double>& from, const Vec3<double>& to,
+                                                   double box) {
+  return Vec3<double>(box * std::round((from.x() - to.x()) / box),
+                      box * std::round((from.y() - to.y()) / box), 0.0);
+}
+
+}  // namespace
+
+// What a particle's totals of force and torque start from, before the pair loop adds its pairs:
+// gravity, the drag on the translation, the base wall z = 0 and the indenter (one history per
+// particle and body). Copied into the loop that uses it, so that its pointers stay in registers.
+struct BodyLoads {
+  ContactState<double>* wall_states;
+  std::uint8_t* wall_engaged;
+  ContactState<double>* indenter_states;
+  Vec3<double>* indenter_force;
+  Vec3<double>* indenter_torque;
+  Vec3<double>* total_force;
+  Vec3<double>* total_torque;
+  bool base_wall, indenter;
+  double box, indenter_radius, range, dt, kelvin, drag;
+  Vec3<double> gravity, indenter_centre, indenter_velocity;
+};
+
+namespace {
+
+// Starts the totals of particle p (`body`: its record for the pair loop) with `wall_law`.
+template <class Law, class Body>
+CONTACTCAL_INLINE void start_totals(const BodyLoads& c, const Law& wall_law, std::size_t p,
+                                    const Body& body) {
+  const Vec3<double> zero = Vec3<double>::Zero();
+  Vec3<double> wall_force = zero, wall_torque = zero;
+  if (c.base_wall && (c.wall_engaged[p] || body.radius - body.position.z() > -c.range)) {
+    auto& state = c.wall_states[p];
+    const auto g = base_wall_geometry(body.position, body.radius, body.mass);
+    const auto kinematics =
+        wall_law.kinematics(g, body.predicted_velocity, body.predicted_spin, zero, zero);
+    const auto moved = wall_law.kinematics(g, body.velocity, body.spin, zero, zero);
+    const auto f = wall_law(g, kinematics, state, c.dt, c.kelvin, &moved);
+    c.wall_engaged[p] = state.in_contact;
+    wall_force = f.force_on_i;
+    wall_torque = f.torque_on_i;
+  }
+  Vec3<double> indenter_force = zero, indenter_torque = zero;
+  if (c.indenter) {
+    auto& touch = c.indenter_states[p];
+    const Vec3<double> image =
+        body.position + nearest_image_shift(c.indenter_centre, body.position, c.box);
+    const double reach = body.radius + c.indenter_radius + c.range;
+    if (touch.in_contact || (image - c.indenter_centre).squaredNorm() < reach * reach) {
+      // The indenter is the parameter file's counterpart surface: the particle-wall model.
+      auto g = sphere_sphere_geometry(image, body.radius, body.mass, c.indenter_centre,
+                                      c.indenter_radius, body.mass);
+      g.effective_mass = body.mass;  // the indenter is rigid and of infinite mass
+      const auto kinematics = wall_law.kinematics(g, body.predicted_velocity, body.predicted_spin,
+                                                  c.indenter_velocity, zero);
+      const auto moved =
+          wall_law.kinematics(g, body.velocity, body.spin, c.indenter_velocity, zero);
+      const auto f = wall_law(g, kinematics, touch, c.dt, c.kelvin, &moved);
+      indenter_force = f.force_on_i;
+      indenter_torque = f.torque_on_i;
+    }
+    c.indenter_force[p] = indenter_force;
+    c.indenter_torque[p] = indenter_torque;
+  }
+  Vec3<double> force = body.mass * c.gravity + wall_force + indenter_force;
+  // Drag on the translation only, as LAMMPS's fix viscous: a drag on the spin as well keeps the
+  // particles from rolling into place and leaves the deposited layer about 6% thicker (measured
+  // against the exported LAMMPS deck: 16.4 um against 15.5 um for 200 particles).
+  if (c.drag > 0.0) force -= (c.drag * body.mass) * body.predicted_velocity;
+  c.total_force[p] = force;
+  c.total_torque[p] = wall_torque + indenter_torque;
+}
 }  // namespace
 
 double BedConfig::box_side() const {
@@ -154,6 +229,7 @@ void Bed::add_particle(const Vec3<double>& centre, double radius) {
   const double m = config_.mass_scale * parameters_.particle.density * sphere_volume(radius);
   particles_.add(centre, radius, m);
   wall_states_.emplace_back();
+  wall_engaged_.push_back(0);
   indenter_contacts_.state.emplace_back();
   indenter_contacts_.force.push_back(Vec3<double>::Zero());
   indenter_contacts_.torque.push_back(Vec3<double>::Zero());
@@ -245,8 +321,7 @@ Vec3<double> Bed::indenter_force() const {
 
 // The shift to add to `to` that brings it to its periodic image nearest `from` (x and y).
 Vec3<double> Bed::periodic_offset(const Vec3<double>& from, const Vec3<double>& to) const {
-  return Vec3<double>(box_ * std::round((from.x() - to.x()) / box_),
-                      box_ * std::round((from.y() - to.y()) / box_), 0.0);
+  return nearest_image_shift(from, to, box_);
 }
 
 // What the pair loop reads of a particle, packed in one record: a neighbour then costs two or
@@ -360,6 +435,7 @@ void Bed::rebuild_pairs() {
   for (auto* v : {&P.radius, &P.mass, &P.inverse_mass, &P.inverse_inertia}) permute(*v);
   permute(P.id);
   permute(wall_states_);
+  permute(wall_engaged_);
   permute(indenter_contacts_.state);
   permute(indenter_contacts_.force);
   permute(indenter_contacts_.torque);
@@ -459,29 +535,21 @@ void Bed::rebuild_pairs() {
 
 // Splits the pair list into contiguous thread shares of equal estimated work: an engaged pair
 // costs an evaluation (1), a pair of the skin out of contact a distance check (0.15, a guess that
-// adjust_pair_shares corrects from the measured times), and each thread also evaluates the
-// base-wall contacts of its share of the particles (the wall loop's split). Recomputed at each
-// rebuild of the list, when its pairs change.
+// adjust_pair_shares corrects from the measured times). The wall contacts are evaluated in the
+// drift (step()), outside the pair loop. Recomputed at each rebuild of the list, when its pairs
+// change.
 void Bed::balance_pair_shares() {
-  const std::size_t pair_count = pairs_.size(), n = particles_.size();
+  const std::size_t pair_count = pairs_.size();
   const auto threads = static_cast<std::size_t>(threads_);
   constexpr double kSkinPairCost = 0.15;
-  std::vector<double> wall_cost(threads, 0.0);
   double total = 0.0;
-  for (std::size_t t = 0; t < threads; ++t) {
-    if (base_wall_)
-      for (std::size_t p = share_of(static_cast<int>(t), threads_, n);
-           p < share_of(static_cast<int>(t) + 1, threads_, n); ++p)
-        wall_cost[t] += wall_states_[p].in_contact ? 1.0 : 0.0;
-    total += wall_cost[t];
-  }
   for (std::size_t k = 0; k < pair_count; ++k) total += pairs_.engaged[k] ? 1.0 : kSkinPairCost;
   const double target = total / static_cast<double>(threads);
   pair_share_.assign(threads + 1, pair_count);
   pair_share_[0] = 0;
   std::size_t k = 0;
   for (std::size_t t = 0; t + 1 < threads; ++t) {
-    double work = wall_cost[t];
+    double work = 0.0;
     while (k < pair_count && work < target) work += pairs_.engaged[k++] ? 1.0 : kSkinPairCost;
     pair_share_[t + 1] = k;
   }
@@ -522,8 +590,29 @@ bool Bed::pair_loop_takes_packs() const {
 #endif
 }
 
+BodyLoads Bed::body_loads_for(double history_dt) {
+  return {.wall_states = wall_states_.data(),
+          .wall_engaged = wall_engaged_.data(),
+          .indenter_states = indenter_contacts_.state.data(),
+          .indenter_force = indenter_contacts_.force.data(),
+          .indenter_torque = indenter_contacts_.torque.data(),
+          .total_force = particles_.force.data(),
+          .total_torque = particles_.torque.data(),
+          .base_wall = base_wall_,
+          .indenter = indenter_,
+          .box = box_,
+          .indenter_radius = indenter_radius_,
+          .range = wall_law_.interaction_range(),
+          .dt = history_dt,
+          .kelvin = physics_.temperature,
+          .drag = physics_.background_damping,
+          .gravity = Vec3<double>(0.0, 0.0, -physics_.gravity),
+          .indenter_centre = indenter_centre_,
+          .indenter_velocity = indenter_velocity_};
+}
+
 bool Bed::compute_forces(double history_dt, bool pairs_up_to_date, bool hot_packed,
-                         double half_kick) {
+                         bool totals_started, double half_kick) {
   if (!pairs_up_to_date) {
     rebuild_pairs();
     hot_packed = false;  // the particles were renumbered
@@ -532,9 +621,7 @@ bool Bed::compute_forces(double history_dt, bool pairs_up_to_date, bool hot_pack
   const std::size_t n = P.size();
   const double temperature = physics_.temperature;
   const double pair_range = pair_law_.interaction_range();
-  const double wall_range = wall_law_.interaction_range();
   const std::size_t pair_count = pairs_.size();
-  const Vec3<double> zero = Vec3<double>::Zero();
   bool finite = true;
   if (pair_share_rebuild_ != rebuilds_ || pair_share_.empty() || pair_share_.back() != pair_count ||
       pair_share_.size() != static_cast<std::size_t>(threads_) + 1)
@@ -544,6 +631,7 @@ bool Bed::compute_forces(double history_dt, bool pairs_up_to_date, bool hot_pack
   hot_.resize(n);
   pair_busy_.assign(static_cast<std::size_t>(threads_), 0.0);
   const bool takes_packs = pair_loop_takes_packs();
+  const BodyLoads body_loads = body_loads_for(history_dt);
 #pragma omp parallel num_threads(threads_)
   {
     const bool pair_packs = takes_packs;
@@ -561,70 +649,20 @@ bool Bed::compute_forces(double history_dt, bool pairs_up_to_date, bool hot_pack
 #pragma omp for schedule(static)
       for (std::size_t p = 0; p < n; ++p) pack_hot(p);
     }
-    // Base wall z = 0, the indenter, gravity and drag: each particle's totals start from them,
-    // before the pair loop adds to them (one history per particle and body).
-    const Vec3<double> gravity(0.0, 0.0, -physics_.gravity);
-    const double drag = physics_.background_damping;
-    with_loop_law(wall_law_, [&](const auto& wall_evaluate) CONTACTCAL_FLATTEN {
-      // The packed records and local pointers, as in the pair loop.
-      const HotBody* const hot = hot_.data();
-      Vec3<double>* const total_force = P.force.data();
-      Vec3<double>* const total_torque = P.torque.data();
-      ContactState<double>* const wall_states = wall_states_.data();
-      ContactState<double>* const indenter_states = indenter_contacts_.state.data();
-      Vec3<double>* const indenter_force = indenter_contacts_.force.data();
-      Vec3<double>* const indenter_torque = indenter_contacts_.torque.data();
-      const bool base_wall = base_wall_, indenter = indenter_;
-      const double indenter_radius = indenter_radius_;
-      const Vec3<double> indenter_centre = indenter_centre_, indenter_velocity = indenter_velocity_;
-      const double range = wall_range, dt = history_dt, kelvin = temperature;
-      const std::size_t wall_end = share_of(thread + 1, threads, n);
-      for (std::size_t p = share_of(thread, threads, n); p < wall_end; ++p) {
-        const HotBody& body = hot[p];
-        Vec3<double> wall_force = zero, wall_torque = zero;
-        auto& state = wall_states[p];
-        if (base_wall && (state.in_contact || body.radius - body.position.z() > -range)) {
-          const auto g = base_wall_geometry(body.position, body.radius, body.mass);
-          const auto kinematics = wall_evaluate.kinematics(g, body.predicted_velocity,
-                                                           body.predicted_spin, zero, zero);
-          const auto moved = wall_evaluate.kinematics(g, body.velocity, body.spin, zero, zero);
-          const auto f = wall_evaluate(g, kinematics, state, dt, kelvin, &moved);
-          wall_force = f.force_on_i;
-          wall_torque = f.torque_on_i;
-        }
-        Vec3<double> on_indenter_force = zero, on_indenter_torque = zero;
-        if (indenter) {
-          auto& touch = indenter_states[p];
-          const Vec3<double> image = body.position + periodic_offset(indenter_centre, body.position);
-          const double reach = body.radius + indenter_radius + range;
-          if (touch.in_contact || (image - indenter_centre).squaredNorm() < reach * reach) {
-            // The indenter is the parameter file's counterpart surface: the particle-wall model.
-            auto g = sphere_sphere_geometry(image, body.radius, body.mass, indenter_centre,
-                                            indenter_radius, body.mass);
-            g.effective_mass = body.mass;  // the indenter is rigid and of infinite mass
-            const auto kinematics = wall_evaluate.kinematics(
-                g, body.predicted_velocity, body.predicted_spin, indenter_velocity, zero);
-            const auto moved =
-                wall_evaluate.kinematics(g, body.velocity, body.spin, indenter_velocity, zero);
-            const auto f = wall_evaluate(g, kinematics, touch, dt, kelvin, &moved);
-            on_indenter_force = f.force_on_i;
-            on_indenter_torque = f.torque_on_i;
-          }
-          indenter_force[p] = on_indenter_force;
-          indenter_torque[p] = on_indenter_torque;
-        }
-        Vec3<double> force = body.mass * gravity + wall_force + on_indenter_force;
-        // Drag on the translation only, as LAMMPS's fix viscous: a drag on the spin as well keeps
-        // the particles from rolling into place and leaves the deposited layer about 6% thicker
-        // (measured against the exported LAMMPS deck: 16.4 um against 15.5 um for 200 particles).
-        if (drag > 0.0) force -= (drag * body.mass) * body.predicted_velocity;
-        total_force[p] = force;
-        total_torque[p] = wall_torque + on_indenter_torque;
-      }
-    });
-    // The pair loop adds to the totals of particles of other threads' shares.
-    if (threads > 1) {
+    // Each particle's totals start from gravity, drag, the base wall and the indenter (unless
+    // the drift of step() started them), before the pair loop adds to them.
+    if (!totals_started) {
+      with_loop_law(wall_law_, [&](const auto& wall_evaluate) CONTACTCAL_FLATTEN {
+        const BodyLoads loads = body_loads;
+        const HotBody* const hot = hot_.data();
+        const std::size_t wall_end = share_of(thread + 1, threads, n);
+        for (std::size_t p = share_of(thread, threads, n); p < wall_end; ++p)
+          start_totals(loads, wall_evaluate, p, hot[p]);
+      });
+      // The pair loop adds to the totals of particles of other threads' shares.
+      if (threads > 1) {
 #pragma omp barrier
+      }
     }
 
     // The law compiled for its sub-models, nothing for the slots that are off
@@ -832,60 +870,68 @@ void Bed::step() {
   if (!forces_ready_) {
     P.predicted_velocity = P.velocity;
     P.predicted_spin = P.spin;
-    compute_forces(0.0, pairs_valid(), false);
+    compute_forces(0.0, pairs_valid(), false, false);
   }
   const double half = 0.5 * dt_;
-  // The drift also packs the pair loop's record of each particle and finds the largest move since
-  // the pair list was built (one pass over the particles instead of three).
+  // The drift also packs the pair loop's record of each particle, starts its totals with gravity,
+  // drag, the base wall and the indenter at the new position, and finds the largest move since
+  // the pair list was built (one pass over the particles instead of four).
   const bool list_built = built_at_.size() == n;
   const double dt = dt_;
   double largest_move_squared = 0.0;
   hot_.resize(n);
-  // Local pointers, as in the pair loop (compute_forces).
-  const double* const inverse_mass = P.inverse_mass.data();
-  const double* const inverse_inertia = P.inverse_inertia.data();
-  const double* const radius = P.radius.data();
-  const double* const mass = P.mass.data();
-  const Vec3<double>* const force = P.force.data();
-  const Vec3<double>* const torque = P.torque.data();
-  const Vec3<double>* const built_at = built_at_.data();
-  Vec3<double>* const position = P.position.data();
-  Vec3<double>* const velocity = P.velocity.data();
-  Vec3<double>* const spin = P.spin.data();
-  Vec3<double>* const predicted_velocity = P.predicted_velocity.data();
-  Vec3<double>* const predicted_spin = P.predicted_spin.data();
-  HotBody* const hot = hot_.data();
-#pragma omp parallel for schedule(static) num_threads(threads_) \
-    reduction(max : largest_move_squared)
-  for (std::size_t p = 0; p < n; ++p) {
-    const Vec3<double> dv = (half * inverse_mass[p]) * force[p];
-    const Vec3<double> dw = (half * inverse_inertia[p]) * torque[p];
-    const Vec3<double> v = velocity[p] + dv, w = spin[p] + dw;
-    const Vec3<double> x = position[p] + dt * v;
-    velocity[p] = v;
-    spin[p] = w;
-    position[p] = x;
-    predicted_velocity[p] = v + dv;
-    predicted_spin[p] = w + dw;
-    // pack_hot, from the values at hand: calling it reloads the arrays (callgrind: the drift
-    // then takes 240 M instructions instead of 156 M, bed_bench --only linear:1:1 --quick).
-    hot[p] = {.position = x,
-              .predicted_velocity = v + dv,
-              .predicted_spin = w + dw,
-              .velocity = v,
-              .spin = w,
-              .radius = radius[p],
-              .mass = mass[p]};
-    if (list_built)
-      largest_move_squared = std::max(largest_move_squared, (x - built_at[p]).squaredNorm());
-  }
   indenter_centre_ += dt * indenter_velocity_;
+  const BodyLoads body_loads = body_loads_for(dt);
+  with_loop_law(wall_law_, [&](const auto& wall_evaluate) CONTACTCAL_FLATTEN {
+    // Local pointers, as in the pair loop (compute_forces).
+    const BodyLoads loads = body_loads;
+    const double* const inverse_mass = P.inverse_mass.data();
+    const double* const inverse_inertia = P.inverse_inertia.data();
+    const double* const radius = P.radius.data();
+    const double* const mass = P.mass.data();
+    const Vec3<double>* const force = P.force.data();
+    const Vec3<double>* const torque = P.torque.data();
+    const Vec3<double>* const built_at = built_at_.data();
+    Vec3<double>* const position = P.position.data();
+    Vec3<double>* const velocity = P.velocity.data();
+    Vec3<double>* const spin = P.spin.data();
+    Vec3<double>* const predicted_velocity = P.predicted_velocity.data();
+    Vec3<double>* const predicted_spin = P.predicted_spin.data();
+    HotBody* const hot = hot_.data();
+    double move_squared = 0.0;  // a local: OpenMP reduces into it, not through a reference
+#pragma omp parallel for schedule(static) num_threads(threads_) reduction(max : move_squared)
+    for (std::size_t p = 0; p < n; ++p) {
+      const Vec3<double> dv = (half * inverse_mass[p]) * force[p];
+      const Vec3<double> dw = (half * inverse_inertia[p]) * torque[p];
+      const Vec3<double> v = velocity[p] + dv, w = spin[p] + dw;
+      const Vec3<double> x = position[p] + dt * v;
+      velocity[p] = v;
+      spin[p] = w;
+      position[p] = x;
+      predicted_velocity[p] = v + dv;
+      predicted_spin[p] = w + dw;
+      // pack_hot, from the values at hand: calling it reloads the arrays (callgrind: the drift
+      // then takes 240 M instructions instead of 156 M, bed_bench --only linear:1:1 --quick).
+      hot[p] = {.position = x,
+                .predicted_velocity = v + dv,
+                .predicted_spin = w + dw,
+                .velocity = v,
+                .spin = w,
+                .radius = radius[p],
+                .mass = mass[p]};
+      // After the old force was read: the totals of the new step begin here.
+      start_totals(loads, wall_evaluate, p, hot[p]);
+      if (list_built)
+        move_squared = std::max(move_squared, (x - built_at[p]).squaredNorm());
+    }
+    largest_move_squared = move_squared;
+  });
   time_ += dt;
   ++steps_;
   // Verlet list: valid while no particle moved more than half the skin (as pairs_valid()).
   // The forces at the new positions, then the closing half kick v += dt/2 a(t + dt).
   const bool finite =
-      compute_forces(dt, list_built && largest_move_squared <= 0.25 * skin_ * skin_, true, half);
+      compute_forces(dt, list_built && largest_move_squared <= 0.25 * skin_ * skin_, true, true, half);
   if (!finite)
     throw Error("bed became unstable at t = " + std::to_string(time_) +
                 " s: a particle has a non-finite velocity; raise steps_per_collision");
@@ -1122,6 +1168,8 @@ void Bed::load_state(binary_io::Reader& in) {
   get_vector(in, pairs_.entries);
   get_vector(in, built_at_);
   get_vector(in, wall_states_);
+  wall_engaged_.resize(wall_states_.size());
+  for (std::size_t p = 0; p < wall_states_.size(); ++p) wall_engaged_[p] = wall_states_[p].in_contact;
   get_vector(in, indenter_contacts_.state);
   get_vector(in, indenter_contacts_.force);
   get_vector(in, indenter_contacts_.torque);

@@ -216,6 +216,8 @@ struct BodyContacts {
   std::vector<Vec3<double>> force, torque;  // on the particle, last evaluation
 };
 
+struct BodyLoads;  // bed.cpp
+
 class Bed {
  public:
   Bed(const ParameterSet& parameters, const BedConfig& config);
@@ -303,12 +305,17 @@ class Bed {
   bool pairs_valid() const;
   void relax_lateral_stress();
   std::uint64_t id_key(std::size_t pair) const;  // (smaller id, larger id) of a pair
-  // Forces at the current positions; rebuilds the pair list unless it is up to date, and packs
-  // the pair loop's particle records unless the caller did (pack_hot). With half_kick > 0 [s]
+  // Forces at the current positions; rebuilds the pair list unless it is up to date, packs the
+  // pair loop's particle records unless the caller did (pack_hot) and starts the particles'
+  // totals from gravity, drag and the bodies unless the caller did (totals_started, with the
+  // histories of the bodies advanced by history_dt). With half_kick > 0 [s]
   // also v += half_kick F / m and omega += half_kick M / I; returns whether every velocity is
   // finite.
   bool compute_forces(double history_dt, bool pairs_up_to_date, bool hot_packed,
-                      double half_kick = 0.0);
+                      bool totals_started, double half_kick = 0.0);
+  // Where the totals of each particle start (gravity, drag, base wall, indenter), for a step of
+  // history_dt [s].
+  BodyLoads body_loads_for(double history_dt);
   // Whether the pair loop takes the law kPackLanes pairs at a time (set_pair_packing).
   bool pair_loop_takes_packs() const;
   void balance_pair_shares();
@@ -346,6 +353,8 @@ class Bed {
   std::vector<double> pair_busy_;  // per thread: seconds to the end of its pairs, last step
   std::vector<Vec3<double>> built_at_;  // positions at the last rebuild
   std::vector<ContactState<double>> wall_states_;  // base wall: one history per particle
+  // wall_states_[p].in_contact, one byte a particle: the drift reads it for every particle.
+  std::vector<std::uint8_t> wall_engaged_;
   BodyContacts indenter_contacts_;
   std::vector<std::uint64_t> neck_reference_;  // sorted id keys (mark_neck_reference)
   bool indenter_ = false;

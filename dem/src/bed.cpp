@@ -577,19 +577,6 @@ void Bed::adjust_pair_shares() {
   }
 }
 
-bool Bed::pair_loop_takes_packs() const {
-#if defined(CONTACTCAL_PACKED_PAIR_LOOP)
-  bool packs = false;
-  with_loop_law(pair_law_, [&](const auto& law) {
-    using Law = std::decay_t<decltype(law)>;
-    packs = has_packed_form<Law> && gains_from_packing<Law> && pair_packing_;
-  });
-  return packs;
-#else
-  return false;
-#endif
-}
-
 BodyLoads Bed::body_loads_for(double history_dt) {
   return {.wall_states = wall_states_.data(),
           .wall_engaged = wall_engaged_.data(),
@@ -630,17 +617,15 @@ bool Bed::compute_forces(double history_dt, bool pairs_up_to_date, bool hot_pack
 
   hot_.resize(n);
   pair_busy_.assign(static_cast<std::size_t>(threads_), 0.0);
-  const bool takes_packs = pair_loop_takes_packs();
   const BodyLoads body_loads = body_loads_for(history_dt);
 #pragma omp parallel num_threads(threads_)
   {
-    const bool pair_packs = takes_packs;
     const double region_start = omp_get_wtime();
     const int thread = omp_get_thread_num(), threads = omp_get_num_threads();
     // The pair loop's shares: balanced (balance_pair_shares), or equal if the run-time gave
     // another number of threads. Where a share holds all of a particle's pairs, its thread adds
     // their forces to the particle's totals directly; where two shares hold some, both store
-    // those sides (PairList::load) and the last pass sums them (the packed loop: all particles).
+    // those sides (PairList::load) and the last pass sums them.
     const bool balanced = pair_share.size() == static_cast<std::size_t>(threads) + 1;
     const auto boundary = [&](int t) {
       return balanced ? pair_share[static_cast<std::size_t>(t)] : share_of(t, threads, pair_count);
@@ -697,22 +682,57 @@ bool Bed::compute_forces(double history_dt, bool pairs_up_to_date, bool hot_pack
                                 const Vec3<double>& image) {
         return force.x() * (centre.x() - image.x()) + force.y() * (centre.y() - image.y());
       };
+      // Each thread a contiguous share of the list, balanced on the work (balance_pair_shares,
+      // adjust_pair_shares). bed_bench linear:1:2, alternating rounds against the same build
+      // with schedule(dynamic, 256), cells then in rows: even static shares 0.93 (the wall
+      // contacts and the denser bottom of the bed fell to the first thread), cost-model shares
+      // 1.00, adjusted shares 1.06 (medians of 6-8 rounds), within this VM's scatter; the
+      // threads' busy times in the pair phase 0.918 s and 0.920 s (docs/performance.md).
+      const std::size_t begin = boundary(thread), end = boundary(thread + 1);
+      // Whether all of p's pairs are in this share: then no other thread touches p's totals.
+      const bool whole_list = begin == 0 && end == pair_count;
+      const auto own = [&](std::uint32_t p) {
+        return whole_list || (span[p].first >= begin && span[p].last < end);
+      };
+      // Pair k's force on i and torques, in pair order onto each total, or stored for the last
+      // pass: the same sums either way. Field by field: written as Load{...} temporaries, session
+      // 13's pair loop took 100 M more instructions (callgrind, docs/performance.md).
+      const auto add_pair = [&](std::size_t k, const Vec3<double>& force_on_i,
+                                const Vec3<double>& torque_on_i, const Vec3<double>& torque_on_j) {
+        const std::uint32_t i = first[k], j = second[k];
+        if (own(i)) {
+          total_force[i] += force_on_i;
+          total_torque[i] += torque_on_i;
+        } else {
+          PairList::Load& on_i = loads[slot[2 * k]];
+          on_i.force = force_on_i;
+          on_i.torque = torque_on_i;
+        }
+        if (own(j)) {
+          total_force[j] -= force_on_i;
+          total_torque[j] += torque_on_j;
+        } else {
+          PairList::Load& on_j = loads[slot[2 * k + 1]];
+          on_j.force = -force_on_i;
+          on_j.torque = torque_on_j;
+        }
+      };
+      bool evaluated_in_packs = false;
 #if defined(CONTACTCAL_PACKED_PAIR_LOOP)
       using Law = std::decay_t<decltype(pair_evaluate)>;
       if constexpr (has_packed_form<Law> && gains_from_packing<Law>) if (pair_packing_) {
+        evaluated_in_packs = true;
         // kPackLanes pairs at a time (contact/pack.h): the same law, evaluate_contact on packs.
-        // Each block of the list collects its engaged pairs, then evaluates them in packs; a last
-        // partial pack repeats its last pair, whose lanes then compute and store the same numbers.
-        // Blocks are taken dynamically, so every side is stored and summed in the last pass.
+        // Each block of the share collects its engaged pairs, then evaluates them in packs; a
+        // last partial pack repeats its last pair, whose extra lanes compute the same numbers and
+        // are not added. The pairs are added in pair order, as in the one-contact loop.
         const auto packed = packed_law(pair_evaluate);
         constexpr std::size_t kBlock = 256;
-        const std::size_t blocks = (pair_count + kBlock - 1) / kBlock;
-#pragma omp for schedule(dynamic, 1)
-        for (std::size_t block = 0; block < blocks; ++block) {
+        for (std::size_t block_start = begin; block_start < end; block_start += kBlock) {
           std::array<std::uint32_t, kBlock> active;
           int count = 0;
-          const std::size_t end = std::min(pair_count, (block + 1) * kBlock);
-          for (std::size_t k = block * kBlock; k < end; ++k) {
+          const std::size_t block_end = std::min(end, block_start + kBlock);
+          for (std::size_t k = block_start; k < block_end; ++k) {
             const HotBody& a = hot[first[k]];
             const HotBody& b = hot[second[k]];
             if (passed_over(k, a, b, b.position + offset[k])) continue;
@@ -747,35 +767,20 @@ bool Bed::compute_forces(double history_dt, bool pairs_up_to_date, bool hot_pack
             ContactState<Pack> state = gather_states<Law>(lane_states);
             const auto f = packed(g, kinematics, state, dt, kelvin, &moved);
             scatter_states<Law>(state, lane_states);
-            for (int lane = 0; lane < kPackLanes; ++lane) {
+            const int lanes = std::min(kPackLanes, count - start);
+            for (int lane = 0; lane < lanes; ++lane) {
               const std::size_t k = pair[lane];
-              PairList::Load& on_i = loads[slot[2 * k]];
-              PairList::Load& on_j = loads[slot[2 * k + 1]];
-              on_i.force = lane_of(f.force_on_i, lane);
-              on_i.torque = lane_of(f.torque_on_i, lane);
-              on_j.force = -on_i.force;
-              on_j.torque = lane_of(f.torque_on_j, lane);
+              const Vec3<double> force_on_i = lane_of(f.force_on_i, lane);
+              add_pair(k, force_on_i, lane_of(f.torque_on_i, lane), lane_of(f.torque_on_j, lane));
               engaged[k] = f.active.lane(lane);
               const Vec3<double> image = j_of(lane).position + offset[k];
-              virial[k] = engaged[k] ? virial_of(on_i.force, i_of(lane).position, image) : 0.0;
+              virial[k] = engaged[k] ? virial_of(force_on_i, i_of(lane).position, image) : 0.0;
             }
           }
         }
-        return;
       }
 #endif
-      // Each thread a contiguous share of the list, balanced on the work (balance_pair_shares,
-      // adjust_pair_shares). bed_bench linear:1:2, alternating rounds against the same build
-      // with schedule(dynamic, 256), cells then in rows: even static shares 0.93 (the wall
-      // contacts and the denser bottom of the bed fell to the first thread), cost-model shares
-      // 1.00, adjusted shares 1.06 (medians of 6-8 rounds), within this VM's scatter; the
-      // threads' busy times in the pair phase 0.918 s and 0.920 s (docs/performance.md).
-      const std::size_t begin = boundary(thread), end = boundary(thread + 1);
-      // Whether all of p's pairs are in this share: then no other thread touches p's totals.
-      const bool whole_list = begin == 0 && end == pair_count;
-      const auto own = [&](std::uint32_t p) {
-        return whole_list || (span[p].first >= begin && span[p].last < end);
-      };
+      if (!evaluated_in_packs)
       for (std::size_t k = begin; k < end; ++k) {
         const std::uint32_t i = first[k], j = second[k];
         const HotBody& a = hot[i];
@@ -790,25 +795,7 @@ bool Bed::compute_forces(double history_dt, bool pairs_up_to_date, bool hot_pack
                                                          b.predicted_velocity, b.predicted_spin);
         const auto moved = pair_evaluate.kinematics(g, a.velocity, a.spin, b.velocity, b.spin);
         const auto f = pair_evaluate(g, kinematics, state, dt, kelvin, &moved);
-        // In pair order onto each total, or stored for the last pass: the same sums either way.
-        if (own(i)) {
-          total_force[i] += f.force_on_i;
-          total_torque[i] += f.torque_on_i;
-        } else {
-          // Field by field: written as Load{...} temporaries, session 13's pair loop took 100 M
-          // more instructions (callgrind, docs/performance.md).
-          PairList::Load& on_i = loads[slot[2 * k]];
-          on_i.force = f.force_on_i;
-          on_i.torque = f.torque_on_i;
-        }
-        if (own(j)) {
-          total_force[j] -= f.force_on_i;
-          total_torque[j] += f.torque_on_j;
-        } else {
-          PairList::Load& on_j = loads[slot[2 * k + 1]];
-          on_j.force = -f.force_on_i;
-          on_j.torque = f.torque_on_j;
-        }
+        add_pair(k, f.force_on_i, f.torque_on_i, f.torque_on_j);
         engaged[k] = state.in_contact;
         virial[k] = state.in_contact ? virial_of(f.force_on_i, a.position, image) : 0.0;
       }
@@ -816,8 +803,7 @@ bool Bed::compute_forces(double history_dt, bool pairs_up_to_date, bool hot_pack
 #pragma omp barrier
     });
 
-    // The sides stored for the particles whose pairs two threads share (all, after the packed
-    // loop), summed in entry order, which is pair order; then velocity Verlet's closing half kick
+    // The sides stored for the particles whose pairs two threads share, summed in entry order, which is pair order; then velocity Verlet's closing half kick
     // (step()) in the same pass. A stored side counts if its pair is engaged: it was evaluated in
     // this step (a pair out of contact contributes zero anyway).
     const PairList::Span* const span = pairs_.span.data();
@@ -826,7 +812,6 @@ bool Bed::compute_forces(double history_dt, bool pairs_up_to_date, bool hot_pack
     Vec3<double>* const total_force = P.force.data();
     Vec3<double>* const total_torque = P.torque.data();
     const auto shared = [&](std::size_t p) {
-      if (pair_packs) return true;
       for (int t = 1; t < threads; ++t)
         if (span[p].first < boundary(t) && boundary(t) <= span[p].last) return true;
       return false;

@@ -316,8 +316,6 @@ class Bed {
   // Where the totals of each particle start (gravity, drag, base wall, indenter), for a step of
   // history_dt [s].
   BodyLoads body_loads_for(double history_dt);
-  // Whether the pair loop takes the law kPackLanes pairs at a time (set_pair_packing).
-  bool pair_loop_takes_packs() const;
   void balance_pair_shares();
   void adjust_pair_shares();
   void pack_hot(std::size_t p);

@@ -508,6 +508,32 @@ TEST(Bed, RestartFileErrorsNameTheFileAndWhatWasFound) {
   std::filesystem::remove_all(dir);
 }
 
+TEST(Bed, BedSavedBeforeItsFirstStepRestartsOnTwoThreads) {
+  // A restart file written before the first pair list has no per-particle entries (the first
+  // step's rebuild makes them); the loaded bed must step as the one it was saved from, bit for
+  // bit, on 2 threads (the force loop asks which thread holds each particle's pairs).
+  BedConfig config = small_bed(150);
+  config.threads = 2;
+  BedRun run(bed_contact(), config, {Stage::deposit});
+  run.bed.insert_random();
+  StagePhysics physics;
+  physics.gravity = config.deposit_acceleration;
+  run.bed.set_physics(physics);
+  const auto dir = scratch("first_step_restart");
+  std::filesystem::create_directories(dir);
+  write_restart(dir / "restart.bin", run);
+  BedRun loaded = read_restart(dir / "restart.bin");
+  ASSERT_EQ(loaded.bed.threads(), 2);
+  for (int s = 0; s < 3000; ++s) {
+    run.bed.step();
+    loaded.bed.step();
+  }
+  EXPECT_GT(run.bed.coordination_number(), 0.0) << "no contacts: the test would prove nothing";
+  for (std::size_t p = 0; p < run.bed.particles().size(); ++p)
+    ASSERT_EQ(run.bed.particles().position[p], loaded.bed.particles().position[p]) << "particle " << p;
+  std::filesystem::remove_all(dir);
+}
+
 TEST(Bed, PairSlotsInvertTheEntriesAndRefuseDamagedOnes) {
   // Three pairs, (0, 1), (2, 1) and (1, 3): particle 0 holds side 0 of pair 0 (entry 0),
   // particle 1 side 1 of pair 0, side 1 of pair 1 and side 0 of pair 2 (entries 1, 3, 4),

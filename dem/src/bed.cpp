@@ -1160,9 +1160,11 @@ void Bed::load_state(binary_io::Reader& in) {
   get_vector(in, indenter_contacts_.torque);
   get_vector(in, neck_reference_);
   const std::size_t n = P.size();
+  // A bed saved before its first pair list has no entries yet: none per particle.
+  if (pairs_.size() == 0 && pairs_.first_entry.empty()) pairs_.first_entry.assign(n + 1, 0);
   if (P.velocity.size() != n || wall_states_.size() != n || indenter_contacts_.state.size() != n ||
       indenter_contacts_.force.size() != n || indenter_contacts_.torque.size() != n ||
-      pairs_.first_entry.size() != (pairs_.size() ? n + 1 : pairs_.first_entry.size()) ||
+      pairs_.first_entry.size() != n + 1 ||
       pairs_.j.size() != pairs_.size() || pairs_.offset.size() != pairs_.size() ||
       pairs_.state.size() != pairs_.size() || pairs_.virial.size() != pairs_.size())
     throw InputError("restart file is inconsistent (array sizes differ)");

@@ -168,7 +168,7 @@ int main(int argc, char** argv) {
               << " particles, time step " << settled.bed.time_step() << " s\n";
     std::cout << "law     particles  threads  M particle-steps/s  ns/particle-step  contacts/particle  steps/rebuild\n";
     struct Case {
-      const char* law;
+      std::string law;
       int nx, nz;
     };
     double linear_one_thread = 0.0;
@@ -186,15 +186,13 @@ int main(int argc, char** argv) {
       });
       if (!listed && nx >= 1 && nx * nx == copies &&
           (law == "linear" || law == "chapter" || law == "full")) {
-        static std::string law_name;
-        law_name = law;
-        cases.push_back(Case{law_name.c_str(), nx, 1});
+        cases.push_back(Case{law, nx, 1});
       }
     }
     for (const Case& k : cases) {
       for (int threads : {1, 2}) {
         const int copies = k.nx * k.nx * k.nz;
-        if (!only.empty() && only != std::string(k.law) + ":" + std::to_string(copies) + ":" +
+        if (!only.empty() && only != k.law + ":" + std::to_string(copies) + ":" +
                                           std::to_string(threads))
           continue;
         const std::string name = k.law;
@@ -208,7 +206,7 @@ int main(int argc, char** argv) {
         if (one_contact_loop) bed.set_pair_packing(false);
         const int steps = std::max(20, base_steps / copies);
         const Rate rate = measure(bed, steps);
-        if (std::string(k.law) == "linear" && copies == 1 && threads == 1)
+        if (k.law == "linear" && copies == 1 && threads == 1)
           linear_one_thread = rate.particle_steps_per_second;
         std::cout << std::left << std::setw(8) << k.law << std::right << std::setw(9)
                   << bed.particles().size() << std::setw(9) << threads << std::fixed

@@ -197,9 +197,9 @@ struct PairList {
   // to i; 0 out of contact), for Bed::lateral_stress.
   std::vector<double> virial;
   // state[k].in_contact, kept apart (one byte a pair) so that the force loop skips the pairs of
-  // the skin that do not touch without reading their history or writing their forces: those are
-  // zero already (an evaluation out of range gives zero, a rebuild starts at zero, a restart sets
-  // them to zero). Derived from the states after a rebuild or a restart.
+  // the skin that do not touch without reading their history: their forces are zero (an
+  // evaluation out of range gives zero), and so is their virial. Derived from the states after a
+  // rebuild or a restart.
   std::vector<std::uint8_t> engaged;
   // Per particle, the pairs it belongs to in pair order: entry = 2 * pair + (1 if it is j).
   std::vector<std::uint32_t> first_entry, entries;

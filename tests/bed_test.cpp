@@ -242,6 +242,45 @@ TEST(Bed, FreePairSintersAsTheSingleContactProtocol) {
   EXPECT_NEAR(plateau, 33.3 / 6.0, 0.01 * 33.3 / 6.0);
 }
 
+TEST(Bed, LateralStressIsThePairVirialOverTheVolume) {
+  // Two particles pressed together along x, alone in the box (no wall, gravity or adhesion),
+  // released at rest: after one step the lateral stress must be f_i . l_ij / (2 V) (bed.h), with
+  // f_i the force of the same law evaluated afresh at the bed's geometry of the pair and at the
+  // velocities its dashpot saw (the predicted ones), and V = box^2 x layer thickness. The overlap,
+  // 0.01 r, is below the plastic law's yield overlap delta_* / 9 = 0.0185 r, so the fresh history
+  // gives the same force: equal to round-off (1e-12).
+  const ParameterSet p = bed_contact();
+  BedConfig config = small_bed(2);
+  config.min_radius = config.max_radius = p.particle.radius;
+  config.reference_box = 60e-6 * std::sqrt(2178.0 / 2.0);
+  Bed bed(p, config);
+  const double r = p.particle.radius;
+  bed.add_particle(Vec3<double>(10e-6, 10e-6, 10e-6), r);
+  bed.add_particle(Vec3<double>(10e-6 + 1.99 * r, 10e-6, 10e-6), r);
+  bed.set_walls(false);
+  StagePhysics physics;
+  physics.adhesion = false;
+  bed.set_physics(physics);
+  bed.step();
+  ASSERT_EQ(bed.pairs().size(), 1u);
+  const std::uint32_t i = bed.pairs().i[0], j = bed.pairs().j[0];
+  const ContactGeometry<double> g = bed.pair_geometry(0);
+  ASSERT_GT(g.overlap, 0.0);
+  ContactModel<double> law = p.particle_particle();
+  law.adhesion = NoAdhesion<double>{};
+  ContactState<double> fresh;
+  const Particles& P = bed.particles();
+  const Vec3<double> zero = Vec3<double>::Zero();
+  const auto motion = contact_kinematics<double>(g, P.predicted_velocity[i], zero,
+                                                 P.predicted_velocity[j], zero);
+  const auto f = law.evaluate(g, motion, fresh, 0.0);
+  const Vec3<double> branch = P.position[i] - P.position[j];
+  const double expected = (f.force_on_i.x() * branch.x() + f.force_on_i.y() * branch.y()) /
+                          (2.0 * bed.box_side() * bed.box_side() * bed.layer_thickness());
+  EXPECT_GT(expected, 0.0) << "a repulsion is compressive, > 0";
+  EXPECT_NEAR(bed.lateral_stress() / expected, 1.0, 1e-12);
+}
+
 TEST(Bed, SinteredBedShrinksAndIndentsStiffer) {
   // The chapter's bed scaled to 200 particles (same thickness), tau = 33.3 s so that the plateau
   // (tau delta_*/r_bar ~ 5.5 s for a free contact) is reached in 8 s.

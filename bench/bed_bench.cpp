@@ -8,7 +8,7 @@
 //   bed_bench SETTLED_RESTART [--settled-8x RESTART] [--lammps DIR] [--quick]
 //             [--only LAW:COPIES:THREADS] [--one-contact-loop]
 // --one-contact-loop evaluates the pairs one at a time where the bed would take them in packs
-// (Bed::set_pair_packing), to measure what the packs gain.
+// (Bed::set_pair_loop), to measure what the packs gain.
 // --settled-8x gives a bed of 8 x 2178 particles deposited as such (bed_vs_lammps.sh makes it);
 // without it the 8x case is 2 x 2 copies stacked twice, whose upper half starts loose.
 #include <algorithm>
@@ -87,7 +87,8 @@ struct Rate {
 
 // The best of three timed runs of `steps` steps (this machine's timings scatter by +-30%).
 Rate measure(Bed& bed, int steps) {
-  for (int s = 0; s < 20; ++s) bed.step();  // pair list built, contacts settled in
+  // Pair list built, contacts settled in, the pair loop chosen (Bed::PairLoop::timed).
+  for (int s = 0; s < 20 || !bed.pair_loop_chosen(); ++s) bed.step();
   double best = kInfinity;
   const std::size_t rebuilds_before = bed.rebuilds();
   for (int repeat = 0; repeat < 3; ++repeat) {
@@ -166,7 +167,7 @@ int main(int argc, char** argv) {
     if (!lammps.empty()) write_lammps(settled.bed, linear_law(), lammps, base_steps);
     std::cout << "bed benchmark: settled bed of " << settled.bed.particles().size()
               << " particles, time step " << settled.bed.time_step() << " s\n";
-    std::cout << "law     particles  threads  M particle-steps/s  ns/particle-step  contacts/particle  steps/rebuild\n";
+    std::cout << "law     particles  threads  M particle-steps/s  ns/particle-step  contacts/particle  steps/rebuild  pair loop\n";
     struct Case {
       std::string law;
       int nx, nz;
@@ -203,7 +204,7 @@ int main(int argc, char** argv) {
         const bool deposited_8x = copies == 8 && !settled_8x.empty();
         Bed bed = deposited_8x ? tiled(read_restart(settled_8x).bed, law, 1, 1, threads)
                                : tiled(settled.bed, law, k.nx, k.nz, threads);
-        if (one_contact_loop) bed.set_pair_packing(false);
+        if (one_contact_loop) bed.set_pair_loop(Bed::PairLoop::one_contact);
         const int steps = std::max(20, base_steps / copies);
         const Rate rate = measure(bed, steps);
         if (k.law == "linear" && copies == 1 && threads == 1)
@@ -213,7 +214,8 @@ int main(int argc, char** argv) {
                   << std::setprecision(2) << std::setw(20) << rate.particle_steps_per_second / 1e6
                   << std::setprecision(1) << std::setw(18) << 1e9 / rate.particle_steps_per_second
                   << std::setprecision(2) << std::setw(19) << rate.contacts_per_particle
-                  << std::setprecision(0) << std::setw(18) << rate.steps_per_rebuild << "\n"
+                  << std::setprecision(0) << std::setw(15) << rate.steps_per_rebuild
+                  << (bed.pairs_in_packs() ? "  packs" : "  one at a time") << "\n"
                   << std::defaultfloat;
       }
     }

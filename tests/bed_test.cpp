@@ -87,8 +87,8 @@ Bed periodic_gas(std::size_t n, int threads, const std::vector<std::string>& ove
   return bed;
 }
 
-// Rolling and torsion on: the laws the bed's pair loop takes in packs of contacts (Bed::
-// set_pair_packing), where the chapter's bed law is taken one contact at a time.
+// Rolling and torsion on: the full chapter law (with the default bed law's plastic, adhesive and
+// sintering slots).
 const std::vector<std::string> kWithTorques = {
     "rolling.model=linear", "rolling.stiffness=87.8", "rolling.mu=0.01",
     "torsion.model=linear", "torsion.stiffness=87.8", "torsion.mu=0.01"};
@@ -129,29 +129,66 @@ TEST(Bed, OneAndTwoThreadsGiveTheSameBed) {
 
 TEST(Bed, PackedPairLoopGivesTheOneContactLoopsBed) {
   // The packed loop is evaluate_contact on packs of pairs (contact/pack.h); each lane does the
-  // one-contact arithmetic but for the order in which Eigen sums a dot product's terms, so the
-  // two loops part by round-off, which the collisions amplify: after 2000 steps of this gas
-  // 8e-14 radii and 3e-13 of the largest spin (measured). A lane mixed up with another would
-  // move a particle by the order of an overlap, 1e-2 radii.
+  // one-contact arithmetic in the same order (dot products summed as dot_of does), so the two
+  // loops give the same bits, which lets Bed::PairLoop::timed pick either by speed without
+  // changing a result. A lane mixed up with another would move a particle by the order of an
+  // overlap; a single different rounding would grow through 2000 steps of collisions to about
+  // 1e-13 radii (session 14 measured 8e-14 when the dot products were summed differently).
+  // The linear law, the chapter's bed law (plastic, adhesive, sintering) and the full law.
   if (!Bed::has_packed_pair_loop()) GTEST_SKIP() << "built without the packed pair loop";
-  Bed packed = periodic_gas(300, 1, kWithTorques), one = periodic_gas(300, 1, kWithTorques);
-  one.set_pair_packing(false);
-  for (int s = 0; s < 2000; ++s) {
-    packed.step();
+  const std::vector<std::string> linear = {"normal.model=linear", "normal.stiffness=307.2",
+                                           "normal.damping=0.2057", "adhesion.model=none",
+                                           "sinter.model=none"};
+  for (const auto& overrides : {linear, std::vector<std::string>{}, kWithTorques}) {
+    Bed packed = periodic_gas(300, 1, overrides), one = periodic_gas(300, 1, overrides);
+    // Sintering on (the bed's sinter stage); its rate at tau = 666 s is small but computed.
+    StagePhysics sintering;
+    sintering.sinter = overrides != linear;
+    packed.set_physics(sintering);
+    one.set_physics(sintering);
+    packed.set_pair_loop(Bed::PairLoop::packed);
+    one.set_pair_loop(Bed::PairLoop::one_contact);
+    for (int s = 0; s < 2000; ++s) {
+      packed.step();
+      one.step();
+    }
+    ASSERT_TRUE(packed.pairs_in_packs()) << "the packed loop was not taken";
+    ASSERT_FALSE(one.pairs_in_packs());
+    EXPECT_GT(packed.coordination_number(), 0.0) << "no contacts: the test would prove nothing";
+    const Particles& P = packed.particles();
+    const Particles& O = one.particles();
+    for (std::size_t p = 0; p < P.size(); ++p) {
+      ASSERT_EQ(P.position[p], O.position[p]) << "particle " << p << ", " << overrides.size();
+      ASSERT_EQ(P.velocity[p], O.velocity[p]) << "particle " << p << ", " << overrides.size();
+      ASSERT_EQ(P.spin[p], O.spin[p]) << "particle " << p << ", " << overrides.size();
+    }
+  }
+}
+
+TEST(Bed, TimedPairLoopSettlesOnOneLoopAndKeepsTheBits) {
+  // PairLoop::timed tries both loops on the first steps of a law and keeps the faster; the bed
+  // is the same bits as with either loop throughout, and a new law (set_physics) times again.
+  if (!Bed::has_packed_pair_loop()) GTEST_SKIP() << "built without the packed pair loop";
+  Bed timed = periodic_gas(300, 1, {}), one = periodic_gas(300, 1, {});
+  one.set_pair_loop(Bed::PairLoop::one_contact);
+  bool took_packs = false, took_one = false;
+  int steps = 0;
+  for (; steps < 500 && !timed.pair_loop_chosen(); ++steps) {
+    timed.step();
+    one.step();
+    (timed.pairs_in_packs() ? took_packs : took_one) = true;
+  }
+  EXPECT_TRUE(timed.pair_loop_chosen());
+  EXPECT_TRUE(took_packs && took_one) << "the trial ran one loop only";
+  EXPECT_EQ(steps, 64) << "16 blocks of 4 steps";
+  for (int s = 0; s < 200; ++s) {
+    timed.step();
     one.step();
   }
-  const Particles& P = packed.particles();
-  const Particles& O = one.particles();
-  double largest_shift = 0.0, largest_spin_change = 0.0, largest_spin = 0.0;
-  for (std::size_t p = 0; p < P.size(); ++p) {
-    largest_shift = std::max(largest_shift, (P.position[p] - O.position[p]).norm() / O.radius[p]);
-    largest_spin_change = std::max(largest_spin_change, (P.spin[p] - O.spin[p]).norm());
-    largest_spin = std::max(largest_spin, O.spin[p].norm());
-  }
-  EXPECT_GT(packed.coordination_number(), 0.0) << "no contacts: the test would prove nothing";
-  EXPECT_GT(largest_shift, 0.0) << "the loops gave the same bits: was the packed loop taken?";
-  EXPECT_LT(largest_shift, 1e-11);
-  EXPECT_LT(largest_spin_change / largest_spin, 1e-10);
+  for (std::size_t p = 0; p < one.particles().size(); ++p)
+    ASSERT_EQ(timed.particles().position[p], one.particles().position[p]) << "particle " << p;
+  timed.set_physics(StagePhysics{});
+  EXPECT_FALSE(timed.pair_loop_chosen()) << "a new law is timed again";
 }
 
 TEST(Bed, DepositSettlesWithSmallOverlaps) {

@@ -36,21 +36,6 @@ void with_loop_law(const ContactModel<double>& law, F&& f) {
 #endif
 }
 
-#if defined(CONTACTCAL_PACKED_PAIR_LOOP)
-// Whether the pair loop takes a law kPackLanes contacts at a time. Moving a pair's inputs and
-// history into the lanes costs about what a law without rolling and torsion costs to evaluate.
-// bed_bench on the 2178 bed, 1 thread, alternating runs, packed against one contact at a time
-// (M particle-steps/s; docs/performance.md, session 12): the linear law 2.51..2.58 against
-// 2.82..2.91 (three rounds); the chapter's bed law (plastic, adhesive, sintering) median ratio
-// 0.97 over six rounds; the full law (the same with rolling and torsion) 1.88..2.30 against
-// 1.49..1.72, median ratio 1.26 over six rounds. So only laws with those slots take packs.
-template <class Law>
-inline constexpr bool gains_from_packing = false;
-template <class Normal, class Adhesion, class Sliding, class Rolling, class Torsion, class Sinter>
-inline constexpr bool gains_from_packing<
-    FixedSlotLaw<double, Normal, Adhesion, Sliding, Rolling, Torsion, Sinter>> =
-    !std::is_same_v<Rolling, NoTorque<double>> || !std::is_same_v<Torsion, NoTorque<double>>;
-#endif
 
 // The first of thread t's items when `count` items are split into `threads` contiguous shares
 // of (nearly) equal size; share_of(threads, threads, count) = count.
@@ -223,6 +208,25 @@ void Bed::set_physics(const StagePhysics& physics) {
     wall_law_.sinter = NoSinter<double>{};
   }
   forces_ready_ = false;  // the law changed: forces at the current positions are recomputed
+  // A new law: the timed choice of the pair loop starts again (PairLoop::timed).
+  law_has_packed_form_ = false;
+#if defined(CONTACTCAL_PACKED_PAIR_LOOP)
+  with_loop_law(pair_law_, [&](const auto& law) {
+    law_has_packed_form_ = has_packed_form<std::decay_t<decltype(law)>>;
+  });
+#endif
+  pair_loop_trial_ = PairLoopTrial{};
+}
+
+bool Bed::pair_loop_takes_packs() const {
+  if (!law_has_packed_form_) return false;
+  switch (pair_loop_) {
+    case PairLoop::one_contact: return false;
+    case PairLoop::packed: return true;
+    case PairLoop::timed: break;
+  }
+  const PairLoopTrial& trial = pair_loop_trial_;
+  return trial.decided ? trial.packs : trial.block % 2 == 1;
 }
 
 void Bed::add_particle(const Vec3<double>& centre, double radius) {
@@ -618,6 +622,7 @@ bool Bed::compute_forces(double history_dt, bool pairs_up_to_date, bool hot_pack
   hot_.resize(n);
   pair_busy_.assign(static_cast<std::size_t>(threads_), 0.0);
   const BodyLoads body_loads = body_loads_for(history_dt);
+  [[maybe_unused]] const bool packs = pairs_in_packs_ = pair_loop_takes_packs();
 #pragma omp parallel num_threads(threads_)
   {
     const double region_start = omp_get_wtime();
@@ -720,7 +725,7 @@ bool Bed::compute_forces(double history_dt, bool pairs_up_to_date, bool hot_pack
       bool evaluated_in_packs = false;
 #if defined(CONTACTCAL_PACKED_PAIR_LOOP)
       using Law = std::decay_t<decltype(pair_evaluate)>;
-      if constexpr (has_packed_form<Law> && gains_from_packing<Law>) if (pair_packing_) {
+      if constexpr (has_packed_form<Law>) if (packs) {
         evaluated_in_packs = true;
         // kPackLanes pairs at a time (contact/pack.h): the same law, evaluate_contact on packs.
         // Each block of the share collects its engaged pairs, then evaluates them in packs; a
@@ -852,6 +857,9 @@ bool Bed::compute_forces(double history_dt, bool pairs_up_to_date, bool hot_pack
 void Bed::step() {
   auto& P = particles_;
   const std::size_t n = P.size();
+  PairLoopTrial& trial = pair_loop_trial_;
+  const bool timing = pair_loop_ == PairLoop::timed && law_has_packed_form_ && !trial.decided;
+  const double started = timing ? omp_get_wtime() : 0.0;
   if (!forces_ready_) {
     P.predicted_velocity = P.velocity;
     P.predicted_spin = P.spin;
@@ -921,6 +929,19 @@ void Bed::step() {
     throw Error("bed became unstable at t = " + std::to_string(time_) +
                 " s: a particle has a non-finite velocity; raise steps_per_collision");
   if (physics_.lateral_relaxation > 0.0) relax_lateral_stress();
+  if (timing) {
+    // The fastest step of each loop: a step that rebuilt the pair list or was slowed by the
+    // machine does not count against its loop.
+    double& fastest = trial.fastest[trial.block % 2];
+    fastest = std::min(fastest, omp_get_wtime() - started);
+    if (++trial.step == PairLoopTrial::kSteps) {
+      trial.step = 0;
+      if (++trial.block == PairLoopTrial::kBlocks) {
+        trial.decided = true;
+        trial.packs = trial.fastest[1] < trial.fastest[0];
+      }
+    }
+  }
 }
 
 // A laterally stress-free layer (Berendsen-like, on the box side only): the box and the x, y of

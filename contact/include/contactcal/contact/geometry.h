@@ -81,7 +81,7 @@ CONTACTCAL_INLINE ContactGeometry<T> sphere_wall_geometry(const Vec3<T>& centre_
                                         const Vec3<T>& wall_point, const Vec3<T>& wall_normal) {
   ContactGeometry<T> g;
   // Reading notes (chapter's sign fixed): delta = r_i - (r_i - r_w) . n_w.
-  g.overlap = radius_i - (centre_i - wall_point).dot(wall_normal);
+  g.overlap = radius_i - dot_of(Vec3<T>(centre_i - wall_point), wall_normal);
   g.normal = wall_normal;
   const T corrected_radius_i = radius_i - 0.5 * g.overlap;
   g.contact_point = centre_i - corrected_radius_i * g.normal;

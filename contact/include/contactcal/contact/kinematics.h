@@ -28,7 +28,7 @@ CONTACTCAL_INLINE ContactKinematics<T> contact_kinematics(const ContactGeometry<
   const Vec3<T> relative_velocity =
       velocity_i - velocity_j - (g.lever_i * spin_i + g.lever_j * spin_j).cross(g.normal);
   // Eq. 2
-  k.normal_velocity = relative_velocity.dot(g.normal);
+  k.normal_velocity = dot_of(relative_velocity, g.normal);
   // Eq. 3a
   k.sliding_velocity = relative_velocity - k.normal_velocity * g.normal;
   if constexpr (!WithRollingAndTorsion) return k;
@@ -36,7 +36,7 @@ CONTACTCAL_INLINE ContactKinematics<T> contact_kinematics(const ContactGeometry<
   // Eq. 3b, with r the reduced radius R* (Luding 2008)
   k.rolling_velocity = g.reduced_radius * relative_spin.cross(g.normal);
   // Eq. 3c
-  k.torsion_velocity = g.reduced_radius * relative_spin.dot(g.normal) * g.normal;
+  k.torsion_velocity = g.reduced_radius * dot_of(relative_spin, g.normal) * g.normal;
   return k;
 }
 
@@ -48,16 +48,16 @@ CONTACTCAL_INLINE ContactKinematics<T> contact_kinematics(const ContactGeometry<
 template <class T>
 CONTACTCAL_INLINE Vec3<T> rotate_into_tangent_plane(const Vec3<T>& spring, const Vec3<T>& normal) {
   using std::sqrt;
-  const T along = spring.dot(normal);
+  const T along = dot_of(spring, normal);
   const auto tilted = along != 0.0;  // else already tangential (or zero)
   if (!any_lane(tilted)) return spring;
-  const T length_squared = spring.squaredNorm();
+  const T length_squared = squared_norm_of(spring);
   const Vec3<T> projected = spring - along * normal;
   const T q = along * along / length_squared;
   const auto small_turn = q < 1e-6;
   const Vec3<T> series = projected * (1.0 + q * (0.5 + 0.375 * q));
   if (all_lanes(small_turn)) return choose(tilted, series, spring);
-  const T projected_squared = projected.squaredNorm();
+  const T projected_squared = squared_norm_of(projected);
   // A spring (nearly) along the normal has no tangential part left to rotate.
   const auto along_normal = !(projected_squared > 1e-20 * length_squared);
   const Vec3<T> rescaled = projected * T(sqrt(length_squared / projected_squared));
@@ -70,8 +70,8 @@ CONTACTCAL_INLINE Vec3<T> rotate_into_tangent_plane(const Vec3<T>& spring, const
 // p < 1e-6 (as above).
 template <class T>
 CONTACTCAL_INLINE Vec3<T> rotate_onto_normal(const Vec3<T>& spring, const Vec3<T>& normal) {
-  const T along = spring.dot(normal);
-  const T length_squared = spring.squaredNorm();
+  const T along = dot_of(spring, normal);
+  const T length_squared = squared_norm_of(spring);
   const T p = (length_squared - along * along) / (along * along);
   const auto small_turn = along != 0.0 && p < 1e-6;
   const Vec3<T> series = (along * (1.0 + p * (0.5 - 0.125 * p))) * normal;

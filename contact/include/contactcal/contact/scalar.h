@@ -97,11 +97,24 @@ CONTACTCAL_INLINE T min_of(const T& a, const T& b) {
   return choose(b < a, b, a);
 }
 
+// a . b and |v|^2 summed in one order, (x + y) + z, for every scalar type: Eigen sums a
+// three-term dot product as (x + y) + z where it vectorizes (double) and as x + (y + z) where it
+// does not (packs, Jets), so with Eigen's dot the packed pair loop parted from the one-contact
+// loop by round-off; with these the two give the same bits.
+template <class T>
+CONTACTCAL_INLINE T dot_of(const Vec3<T>& a, const Vec3<T>& b) {
+  return T(T(a.x() * b.x()) + T(a.y() * b.y())) + T(a.z() * b.z());
+}
+template <class T>
+CONTACTCAL_INLINE T squared_norm_of(const Vec3<T>& v) {
+  return dot_of(v, v);
+}
+
 // |v| that stays differentiable at v = 0 (returns 0 there instead of the NaN derivative of sqrt).
 template <class T>
 CONTACTCAL_INLINE T safe_norm(const Vec3<T>& v) {
   using std::sqrt;
-  const T squared = v.squaredNorm();
+  const T squared = squared_norm_of(v);
   const auto positive = squared > 0.0;
   if (!any_lane(positive)) return T(0.0);
   return choose(positive, T(sqrt(squared)), T(0.0));

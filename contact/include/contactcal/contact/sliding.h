@@ -29,7 +29,7 @@ CONTACTCAL_INLINE Vec3<T> spring_dashpot_with_yield(const T& stiffness, const T&
   spring += increment;
   Vec3<T> force = -stiffness * spring - damping * velocity;
   // Compare squares first: the square root is only needed when the contact yields.
-  const T magnitude_squared = force.squaredNorm();
+  const T magnitude_squared = squared_norm_of(force);
   // A local copy: `yielded` lives in the history, which Eigen's packet stores may alias.
   const MaskOf<T> yields = magnitude_squared > limit * limit;
   yielded = yields;
@@ -172,7 +172,8 @@ struct MindlinDeresiewiczSliding {
     // The force on i opposes the displacement: loading means the increment drives f further from
     // the reversal force; a reversal when it drives f back towards it.
     const Vec3<T> from_reversal = f - s.reversal_force;
-    if (from_reversal.dot(-increment) < 0.0 && from_reversal.squaredNorm() > 0.0) {
+    if (dot_of(from_reversal, Vec3<T>(-increment)) < 0.0 &&
+        squared_norm_of(from_reversal) > 0.0) {
       s.reversal_force = f;
       s.virgin_tangential_loading = false;
     }

@@ -235,11 +235,20 @@ class Bed {
   void set_temperature(double temperature) { physics_.temperature = temperature; }
   const StagePhysics& physics() const { return physics_; }
   void set_walls(bool base_wall) { base_wall_ = base_wall; }
-  // Whether the pair loop evaluates contacts kPackLanes at a time (contact/pack.h) where the build
-  // has that loop (AVX2, see CMakeLists.txt) and the law gains from it; off: one contact at a
-  // time. The two differ by round-off (tests/bed_test.cpp). For benchmarks and that test.
-  void set_pair_packing(bool on) { pair_packing_ = on; }
+  // How the pair loop evaluates the contacts: kPackLanes at a time (contact/pack.h), where the
+  // build has that loop (AVX2, see CMakeLists.txt), or one at a time. The two give the same bits
+  // (tests/bed_test.cpp), but which is faster depends on the law and the processor (session 12's
+  // Xeon ran the linear law 12% slower in packs, session 15's 11-15% faster), so `timed`, the
+  // default, runs both on the first steps of each law (set_physics) and keeps the faster.
+  enum class PairLoop { timed, one_contact, packed };
+  void set_pair_loop(PairLoop loop) { pair_loop_ = loop; }
   static bool has_packed_pair_loop();
+  // Whether the last step's pair loop took packs, and whether the loop is chosen for good (not
+  // still being timed).
+  bool pairs_in_packs() const { return pairs_in_packs_; }
+  bool pair_loop_chosen() const {
+    return pair_loop_ != PairLoop::timed || !law_has_packed_form_ || pair_loop_trial_.decided;
+  }
 
   // The indenter: a rigid sphere under displacement control (centre, velocity).
   void set_indenter(double radius, const Vec3<double>& centre);
@@ -331,7 +340,20 @@ class Bed {
   double cutoff_margin_ = 0.0;  // interaction range of the pair law [m]
   double skin_ = 0.0;
   bool base_wall_ = true;
-  bool pair_packing_ = true;
+  PairLoop pair_loop_ = PairLoop::timed;
+  // The timed choice (PairLoop::timed): blocks of kSteps steps, one contact at a time in even
+  // blocks and in packs in odd ones; the fastest step of each loop decides after kBlocks blocks.
+  // Short blocks, so that both loops see the same phases of a shared machine.
+  struct PairLoopTrial {
+    static constexpr int kSteps = 4, kBlocks = 16;
+    int block = 0, step = 0;
+    double fastest[2] = {kInfinity, kInfinity};  // [s] one contact at a time, in packs
+    bool decided = false, packs = false;
+  };
+  PairLoopTrial pair_loop_trial_;
+  bool law_has_packed_form_ = false;  // the pair law's (set_physics)
+  bool pairs_in_packs_ = false;
+  bool pair_loop_takes_packs() const;
   bool forces_ready_ = false;
   int threads_ = 1;
   std::size_t rebuilds_ = 0, steps_ = 0;

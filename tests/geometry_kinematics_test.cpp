@@ -94,4 +94,21 @@ TEST(Kinematics, SpringsFollowTheRotatingNormal) {
   EXPECT_TRUE(twist.isApprox(-2.0 * n));
 }
 
+TEST(Kinematics, SmallTurnsOfTheSpringsKeepTheirLength) {
+  // The turns of one step: the normal tilted by angles whose q = sin^2 spans the plain projection
+  // (q < 1e-16, the series factor rounds to 1), the series (q < 1e-6) and the exact rescale.
+  // Each result lies in the new tangent plane (torsion: along the new normal) with the spring's
+  // length, to a few ulps (2e-16 relative; the projection alone errs by q / 2 < 5e-17).
+  const V spring(0.3, -0.4, 0.0);  // tangential to z, length 0.5
+  const V twist(0.0, 0.0, 0.5);    // along z
+  for (double angle : {1e-12, 5e-9, 2e-8, 1e-5, 1e-2}) {
+    const V n = V(std::sin(angle), 0.0, std::cos(angle));
+    const V rotated = rotate_into_tangent_plane(spring, n);
+    EXPECT_NEAR(rotated.norm(), 0.5, 1e-16) << "angle " << angle;
+    EXPECT_NEAR(rotated.dot(n), 0.0, 1e-16) << "angle " << angle;
+    const V turned = rotate_onto_normal(twist, n);
+    EXPECT_NEAR((turned - 0.5 * n).norm(), 0.0, 1e-16) << "angle " << angle;
+  }
+}
+
 }  // namespace contactcal

@@ -53,6 +53,11 @@ CONTACTCAL_INLINE Vec3<T> rotate_into_tangent_plane(const Vec3<T>& spring, const
   if (!any_lane(tilted)) return spring;
   const T length_squared = squared_norm_of(spring);
   const Vec3<T> projected = spring - along * normal;
+  // q < 1e-16: q/2 is below half an ulp of 1, the series factor rounds to exactly 1 and the
+  // result is the projection, the same bits without the division for q (a contact's normal turns
+  // that little in most steps). Jets keep the factor, whose derivatives they carry.
+  if constexpr (is_plain_value<T>)
+    if (all_lanes(along * along < 1e-16 * length_squared)) return choose(tilted, projected, spring);
   const T q = along * along / length_squared;
   const auto small_turn = q < 1e-6;
   const Vec3<T> series = projected * (1.0 + q * (0.5 + 0.375 * q));
@@ -72,6 +77,13 @@ template <class T>
 CONTACTCAL_INLINE Vec3<T> rotate_onto_normal(const Vec3<T>& spring, const Vec3<T>& normal) {
   const T along = dot_of(spring, normal);
   const T length_squared = squared_norm_of(spring);
+  // |p| < 1e-16: the series factor rounds to exactly 1 (as in rotate_into_tangent_plane).
+  if constexpr (is_plain_value<T>) {
+    const T along_squared = along * along;
+    const T excess = length_squared - along_squared;
+    if (all_lanes(along != 0.0 && max_of(excess, T(-excess)) < 1e-16 * along_squared))
+      return along * normal;
+  }
   const T p = (length_squared - along * along) / (along * along);
   const auto small_turn = along != 0.0 && p < 1e-6;
   const Vec3<T> series = (along * (1.0 + p * (0.5 - 0.125 * p))) * normal;

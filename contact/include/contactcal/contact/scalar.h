@@ -56,6 +56,11 @@ using Vec3 = Eigen::Matrix<T, 3, 1>;
 template <class T>
 using MaskOf = decltype(std::declval<const T&>() < std::declval<const T&>());
 
+// Whether T is a plain value (double, or a Pack of them) rather than one carrying derivatives
+// (ceres::Jet, whose value_of is its double part).
+template <class T>
+inline constexpr bool is_plain_value = std::is_same_v<decltype(value_of(std::declval<T>())), T>;
+
 // Whether T holds several contacts (a Pack) rather than one.
 template <class T>
 inline constexpr bool is_pack = !std::is_same_v<MaskOf<T>, bool>;

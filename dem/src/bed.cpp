@@ -570,7 +570,7 @@ void Bed::adjust_pair_shares() {
   if (pair_share_.size() != pair_busy_.size() + 1 || pair_busy_.size() < 2) return;
   for (std::size_t t = 1; t < pair_busy_.size(); ++t) {
     const double before = pair_busy_[t - 1], after = pair_busy_[t];
-    if (!(before > 0.0) || !(after > 0.0)) return;  // the one-contact loop did not run
+    if (!(before > 0.0) || !(after > 0.0)) return;  // a thread without a timed share this step
     const auto low = static_cast<double>(pair_share_[t - 1]);
     const auto high = static_cast<double>(pair_share_[t + 1]);
     const double span = high - low;

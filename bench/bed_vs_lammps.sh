@@ -30,7 +30,8 @@ law=(--set normal.model=linear --set normal.stiffness=307.2 --set normal.damping
      --set adhesion.model=none --set sinter.model=none)
 # A cached bed of an earlier restart format (the header names it) is deposited again.
 for cached in "$out/settled.bin" "$out/settled_8x.bin"; do
-  if [ -f "$cached" ] && [ "$(head -c 8 "$cached")" != "CCBEDRS3" ]; then
+  if [ -f "$cached" ] && [ "$(head -c 8 "$cached")" != "CCBEDRS3" ] &&
+     [ "$(head -c 8 "$cached")" != "CCBEDRS4" ]; then
     echo "$cached is of an earlier restart format: depositing it again" >&2
     rm -f "$cached"
   fi

@@ -555,7 +555,7 @@ TEST(Bed, RestartFileErrorsNameTheFileAndWhatWasFound) {
     FAIL() << "no error";
   } catch (const InputError& e) {
     EXPECT_NE(std::string(e.what()).find(bad.string()), std::string::npos) << e.what();
-    EXPECT_NE(std::string(e.what()).find("CCBEDRS3"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("CCBEDRS4"), std::string::npos) << e.what();
   }
   // A file of the previous format (the pair loads per pair, session 13 and before) is named as
   // such, not as garbage.
@@ -566,9 +566,10 @@ TEST(Bed, RestartFileErrorsNameTheFileAndWhatWasFound) {
   } catch (const InputError& e) {
     EXPECT_EQ(std::string(e.what()),
               bad.string() + ": a bed restart file of an earlier contactcal (format CCBEDRS2; "
-                             "this one reads CCBEDRS3): run its stages again from the start");
+                             "this one reads CCBEDRS3 and CCBEDRS4): run its stages again from "
+                             "the start");
   }
-  // A restart file cut short: the message says where and how many bytes were missing.
+  // A restart file cut short or overwritten: its checksum no longer matches.
   BedRun run(bed_contact(), small_bed(20), {Stage::deposit});
   run.bed.insert_random();
   const auto good = dir / "good.bin";
@@ -579,8 +580,93 @@ TEST(Bed, RestartFileErrorsNameTheFileAndWhatWasFound) {
     read_restart(good);
     FAIL() << "no error";
   } catch (const InputError& e) {
+    EXPECT_EQ(std::string(e.what()),
+              good.string() + ": restart file is damaged (its checksum does not match its " +
+                  std::to_string(size - 10) + " bytes; truncated or overwritten): continue from "
+                  "an earlier restart_*.bin of the run, or run its stages again");
+  }
+  // Of format 3 (no checksum; sessions 14 and 15 wrote it): the same file without its last 8
+  // bytes and with the old header is read as before; cut short, it says where.
+  write_restart(good, run);
+  std::string bytes;
+  {
+    std::ifstream in(good, std::ios::binary);
+    bytes.assign(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>());
+  }
+  std::string old_format = bytes.substr(0, bytes.size() - 8);
+  old_format[7] = '3';
+  { std::ofstream(bad, std::ios::binary) << old_format; }
+  const BedRun restored = read_restart(bad);
+  ASSERT_EQ(restored.bed.particles().size(), run.bed.particles().size());
+  for (std::size_t p = 0; p < run.bed.particles().size(); ++p)
+    ASSERT_EQ(restored.bed.particles().position[p], run.bed.particles().position[p]);
+  { std::ofstream(bad, std::ios::binary) << old_format.substr(0, old_format.size() - 10); }
+  try {
+    read_restart(bad);
+    FAIL() << "no error";
+  } catch (const InputError& e) {
     EXPECT_NE(std::string(e.what()).find("truncated at byte"), std::string::npos) << e.what();
   }
+  std::filesystem::remove_all(dir);
+}
+
+TEST(Bed, DamagedRestartFilesAreRefused) {
+  // A restart file cut at any length, or with any byte overwritten (0xFF or 0x00), is refused
+  // with InputError: the checksum catches what the structure does not (before it, 471 of 486
+  // such files were read and the run would have gone on with a changed number). Without the
+  // checksum (format 3), the reader still never crashes, over-allocates or throws anything else
+  // (the sanitizer build checks the reads).
+  // A bed with pairs and wall contacts: every section of the file has content.
+  BedConfig config = small_bed(150);
+  BedRun run(bed_contact(), config, {Stage::deposit});
+  run.bed.insert_random();
+  StagePhysics physics;
+  physics.gravity = config.deposit_acceleration;
+  run.bed.set_physics(physics);
+  for (int s = 0; s < 400; ++s) run.bed.step();
+  ASSERT_GT(run.bed.pairs().size(), 0u);
+  const auto dir = scratch("damaged_restart");
+  std::filesystem::create_directories(dir);
+  const auto good = dir / "good.bin";
+  write_restart(good, run);
+  std::string bytes;
+  {
+    std::ifstream in(good, std::ios::binary);
+    bytes.assign(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>());
+  }
+  const auto damaged = dir / "damaged.bin";
+  const auto outcome = [&](const std::string& content) {
+    { std::ofstream(damaged, std::ios::binary) << content; }
+    try {
+      read_restart(damaged);
+      return 0;
+    } catch (const InputError&) {
+      return 1;
+    } catch (const std::exception& e) {
+      ADD_FAILURE() << "not an InputError: " << e.what();
+      return 2;
+    }
+  };
+  const std::size_t stride = std::max<std::size_t>(1, bytes.size() / 400);
+  for (std::size_t length = 0; length < bytes.size(); length += stride)
+    EXPECT_EQ(outcome(bytes.substr(0, length)), 1) << "cut at " << length << " of " << bytes.size();
+  std::string unchecked = bytes.substr(0, bytes.size() - 8);  // format 3: no checksum
+  unchecked[7] = '3';
+  ASSERT_EQ(outcome(unchecked), 0);
+  int unchecked_refused = 0;
+  for (std::size_t at = 0; at < bytes.size(); at += stride)
+    for (char value : {'\xff', '\0'}) {
+      std::string changed = bytes;
+      if (changed[at] == value) continue;
+      changed[at] = value;
+      EXPECT_EQ(outcome(changed), 1) << "byte " << at << " set to " << int(value);
+      if (at < unchecked.size() && at != 7 && unchecked[at] != value) {
+        std::string changed_unchecked = unchecked;
+        changed_unchecked[at] = value;
+        unchecked_refused += outcome(changed_unchecked) == 1;
+      }
+    }
+  EXPECT_GT(unchecked_refused, 0) << "the format-3 reader noticed nothing: was it exercised?";
   std::filesystem::remove_all(dir);
 }
 

@@ -338,9 +338,22 @@ void write_pvd(const std::filesystem::path& path, const std::vector<double>& tim
 // ---- restart files ----------------------------------------------------------------------------
 
 namespace {
-// 2: box side saved; 3: per pair the virial instead of the loads, no base-wall loads
-constexpr char kMagic[8] = {'C', 'C', 'B', 'E', 'D', 'R', 'S', '3'};
+// 2: box side saved; 3: per pair the virial instead of the loads, no base-wall loads; 4: as 3,
+// with a checksum of everything before it as the last 8 bytes. Format 3 is still read.
+constexpr char kMagic[8] = {'C', 'C', 'B', 'E', 'D', 'R', 'S', '4'};
+constexpr char kMagicWithoutChecksum[8] = {'C', 'C', 'B', 'E', 'D', 'R', 'S', '3'};
+
+// FNV-1a, 64 bit (Fowler, Noll & Vo): a damaged byte anywhere changes it, so a corrupted file
+// is refused instead of continuing the run with a changed number.
+std::uint64_t checksum_of(const char* begin, const char* end) {
+  std::uint64_t hash = 14695981039346656037ull;
+  for (const char* c = begin; c != end; ++c) {
+    hash ^= static_cast<unsigned char>(*c);
+    hash *= 1099511628211ull;
+  }
+  return hash;
 }
+}  // namespace
 
 void write_restart(const std::filesystem::path& path, const BedRun& run) {
   std::vector<char> out(kMagic, kMagic + 8);
@@ -361,6 +374,7 @@ void write_restart(const std::filesystem::path& path, const BedRun& run) {
   for (const Curve* curve : {&run.timeseries, &run.indentation})
     for (const auto& column : curve->columns) put_vector(out, column.values);
   run.bed.save_state(out);
+  put(out, checksum_of(out.data(), out.data() + out.size()));
   write_file_atomically(path, std::string(out.begin(), out.end()));
 }
 
@@ -371,10 +385,26 @@ BedRun read_restart(const std::filesystem::path& path) {
   Reader in{bytes.data(), bytes.data(), bytes.data() + bytes.size()};
   if (bytes.size() >= 8 && bytes.compare(0, 8, "CCBEDRS2") == 0)
     throw InputError(path.string() + ": a bed restart file of an earlier contactcal (format "
-                     "CCBEDRS2; this one reads CCBEDRS3): run its stages again from the start");
-  if (bytes.size() < 8 || std::memcmp(in.cursor, kMagic, 8) != 0)
+                     "CCBEDRS2; this one reads CCBEDRS3 and CCBEDRS4): run its stages again from "
+                     "the start");
+  const bool checksummed = bytes.size() >= 8 && std::memcmp(in.cursor, kMagic, 8) == 0;
+  if (!checksummed && (bytes.size() < 8 || std::memcmp(in.cursor, kMagicWithoutChecksum, 8) != 0))
     throw InputError(path.string() + ": not a contactcal bed restart file: expected the header "
-                     "CCBEDRS3, found \"" + bytes.substr(0, std::min<std::size_t>(8, bytes.size())) + "\"");
+                     "CCBEDRS4, found \"" + bytes.substr(0, std::min<std::size_t>(8, bytes.size())) + "\"");
+  if (checksummed) {
+    constexpr std::size_t kChecksumBytes = sizeof(std::uint64_t);
+    if (bytes.size() < 8 + kChecksumBytes)
+      throw InputError(path.string() + ": restart file is truncated at byte " +
+                       std::to_string(bytes.size()) + ": expected its checksum");
+    in.end -= kChecksumBytes;
+    std::uint64_t stored = 0;
+    std::memcpy(&stored, in.end, kChecksumBytes);
+    if (stored != checksum_of(in.begin, in.end))
+      throw InputError(path.string() + ": restart file is damaged (its checksum does not match "
+                       "its " + std::to_string(bytes.size()) + " bytes; truncated or overwritten): "
+                       "continue from an earlier restart_*.bin of the run, or run its stages "
+                       "again");
+  }
   in.cursor += 8;
   try {
     std::string parameters_json;

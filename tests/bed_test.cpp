@@ -583,7 +583,7 @@ TEST(Bed, RestartFileErrorsNameTheFileAndWhatWasFound) {
     EXPECT_EQ(std::string(e.what()),
               good.string() + ": restart file is damaged (its checksum does not match its " +
                   std::to_string(size - 10) + " bytes; truncated or overwritten): continue from "
-                  "an earlier restart_*.bin of the run, or run its stages again");
+                  "another restart file of the run if there is one, or run its stages again");
   }
   // Of format 3 (no checksum; sessions 14 and 15 wrote it): the same file without its last 8
   // bytes and with the old header is read as before; cut short, it says where.

@@ -36,7 +36,6 @@ void with_loop_law(const ContactModel<double>& law, F&& f) {
 #endif
 }
 
-
 // The first of thread t's items when `count` items are split into `threads` contiguous shares
 // of (nearly) equal size; share_of(threads, threads, count) = count.
 std::size_t share_of(int thread, int threads, std::size_t count) {

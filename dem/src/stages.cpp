@@ -402,8 +402,8 @@ BedRun read_restart(const std::filesystem::path& path) {
     if (stored != checksum_of(in.begin, in.end))
       throw InputError(path.string() + ": restart file is damaged (its checksum does not match "
                        "its " + std::to_string(bytes.size()) + " bytes; truncated or overwritten): "
-                       "continue from an earlier restart_*.bin of the run, or run its stages "
-                       "again");
+                       "continue from another restart file of the run if there is one, or run "
+                       "its stages again");
   }
   in.cursor += 8;
   try {

@@ -238,8 +238,9 @@ class Bed {
   // How the pair loop evaluates the contacts: kPackLanes at a time (contact/pack.h), where the
   // build has that loop (AVX2, see CMakeLists.txt), or one at a time. The two give the same bits
   // (tests/bed_test.cpp), but which is faster depends on the law and the processor (session 12's
-  // Xeon ran the linear law 12% slower in packs, session 15's 11-15% faster), so `timed`, the
-  // default, runs both on the first steps of each law (set_physics) and keeps the faster.
+  // VM ran the linear law about 11% slower in packs, session 15's 10% faster, and the chapter's
+  // bed law 3% slower and 15% faster; docs/performance.md), so `timed`, the default, runs both on
+  // the first steps of each law (set_physics) and keeps the faster.
   enum class PairLoop { timed, one_contact, packed };
   void set_pair_loop(PairLoop loop) { pair_loop_ = loop; }
   static bool has_packed_pair_loop();

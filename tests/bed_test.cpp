@@ -569,6 +569,16 @@ TEST(Bed, RestartFileErrorsNameTheFileAndWhatWasFound) {
                              "this one reads CCBEDRS3 and CCBEDRS4): run its stages again from "
                              "the start");
   }
+  // A header with no room for the checksum after it.
+  { std::ofstream(bad, std::ios::binary) << "CCBEDRS4" << std::string(4, '\0'); }
+  try {
+    read_restart(bad);
+    FAIL() << "no error";
+  } catch (const InputError& e) {
+    EXPECT_EQ(std::string(e.what()),
+              bad.string() + ": restart file is truncated at byte 12: expected the 8-byte header "
+                             "and an 8-byte checksum, found 12 bytes in all");
+  }
   // A restart file cut short or overwritten: its checksum no longer matches.
   BedRun run(bed_contact(), small_bed(20), {Stage::deposit});
   run.bed.insert_random();
@@ -614,8 +624,9 @@ TEST(Bed, DamagedRestartFilesAreRefused) {
   // A restart file cut at any length, or with any byte overwritten (0xFF or 0x00), is refused
   // with InputError: the checksum catches what the structure does not (before it, 471 of 486
   // such files were read and the run would have gone on with a changed number). Without the
-  // checksum (format 3), the reader still never crashes, over-allocates or throws anything else
-  // (the sanitizer build checks the reads).
+  // checksum (format 3), the reader throws nothing but InputError on the same files (a size read
+  // as absurdly large would show as std::bad_alloc or std::length_error) and refuses some of
+  // them; the sanitizer build checks that its reads stay in bounds.
   // A bed with pairs and wall contacts: every section of the file has content.
   BedConfig config = small_bed(150);
   BedRun run(bed_contact(), config, {Stage::deposit});

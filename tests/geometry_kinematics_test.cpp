@@ -95,10 +95,12 @@ TEST(Kinematics, SpringsFollowTheRotatingNormal) {
 }
 
 TEST(Kinematics, SmallTurnsOfTheSpringsKeepTheirLength) {
-  // The turns of one step: the normal tilted by angles whose q = sin^2 spans the plain projection
-  // (q < 1e-16, the series factor rounds to 1), the series (q < 1e-6) and the exact rescale.
-  // Each result lies in the new tangent plane (torsion: along the new normal) with the spring's
-  // length, to a few ulps (2e-16 relative; the projection alone errs by q / 2 < 5e-17).
+  // The turns of one step: the normal tilted by angles whose q = (s.n)^2 / |s|^2 = 0.36 sin^2
+  // (sliding spring) and p = tan^2 (torsion spring) span the plain projection (below 1e-16,
+  // where the series factor rounds to 1), the series (below 1e-6) and the exact rescale. Each
+  // result lies in the new tangent plane (torsion: along the new normal) with the spring's length,
+  // to 2 ulps of 0.5 (1e-16; the projection alone errs by q / 2 < 5e-17). Where the projection is
+  // taken alone, it gives the series' bits: the shortcut changes no result.
   const V spring(0.3, -0.4, 0.0);  // tangential to z, length 0.5
   const V twist(0.0, 0.0, 0.5);    // along z
   for (double angle : {1e-12, 5e-9, 2e-8, 1e-5, 1e-2}) {
@@ -108,6 +110,18 @@ TEST(Kinematics, SmallTurnsOfTheSpringsKeepTheirLength) {
     EXPECT_NEAR(rotated.dot(n), 0.0, 1e-16) << "angle " << angle;
     const V turned = rotate_onto_normal(twist, n);
     EXPECT_NEAR((turned - 0.5 * n).norm(), 0.0, 1e-16) << "angle " << angle;
+    // The series of kinematics.h, written out, against the result (exact where q, p < 1e-6).
+    const double along = dot_of(spring, n), q = along * along / squared_norm_of(spring);
+    if (q < 1e-6) {
+      const V series = V(spring - along * n) * (1.0 + q * (0.5 + 0.375 * q));
+      EXPECT_EQ(rotated, series) << "angle " << angle;
+    }
+    const double twist_along = dot_of(twist, n);
+    const double p = (squared_norm_of(twist) - twist_along * twist_along) /
+                     (twist_along * twist_along);
+    if (p < 1e-6) {
+      EXPECT_EQ(turned, V((twist_along * (1.0 + p * (0.5 - 0.125 * p))) * n)) << "angle " << angle;
+    }
   }
 }
 

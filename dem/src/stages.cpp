@@ -395,7 +395,8 @@ BedRun read_restart(const std::filesystem::path& path) {
     constexpr std::size_t kChecksumBytes = sizeof(std::uint64_t);
     if (bytes.size() < 8 + kChecksumBytes)
       throw InputError(path.string() + ": restart file is truncated at byte " +
-                       std::to_string(bytes.size()) + ": expected its checksum");
+                       std::to_string(bytes.size()) + ": expected the 8-byte header and an 8-byte "
+                       "checksum, found " + std::to_string(bytes.size()) + " bytes in all");
     in.end -= kChecksumBytes;
     std::uint64_t stored = 0;
     std::memcpy(&stored, in.end, kChecksumBytes);

@@ -168,5 +168,60 @@ TEST(Pack, LinearLawOnFourLanesEqualsItOneContactAtATime) {
   EXPECT_TRUE(ran);
 }
 
+TEST(Pack, TransposeAndHistoryGatherMoveEveryLanesValues) {
+  // transposed and vector_pack_at read four doubles per row (pack.h); gather_states reads each
+  // history vector with the field after it. A lane or element mixed up would put another
+  // contact's value in a lane: every value here is distinct, so equality must be exact.
+  double rows[kPackLanes][4];
+  for (int lane = 0; lane < kPackLanes; ++lane)
+    for (int e = 0; e < 4; ++e) rows[lane][e] = 10.0 * lane + e + 0.5;
+  const std::array<Pack, 4> t = transposed({rows[0], rows[1], rows[2], rows[3]});
+  for (int lane = 0; lane < kPackLanes; ++lane)
+    for (int e = 0; e < 4; ++e) EXPECT_EQ(t[e].lane(lane), rows[lane][e]) << lane << " " << e;
+
+  bool ran = false;
+  with_compiled_law(chapter_law(0.5), [&](const auto& law) {
+    using Law = std::decay_t<decltype(law)>;
+    // The lambda is compiled for every law with_fixed_slots can hold; this one runs.
+    if constexpr (HistoryFields<Law>::plastic && HistoryFields<Law>::largest_overlap &&
+                  HistoryFields<Law>::rolling && HistoryFields<Law>::torsion) {
+      ran = true;
+      std::array<ContactState<double>, kPackLanes> states, back;
+      std::array<ContactState<double>*, kPackLanes> from, to;
+      for (int lane = 0; lane < kPackLanes; ++lane) {
+        ContactState<double>& s = states[lane];
+        const double base = 100.0 * (lane + 1);
+        s.plastic_overlap = base + 1;
+        s.max_overlap = base + 2;
+        s.sliding_spring = V(base + 3, base + 4, base + 5);
+        s.rolling_spring = V(base + 6, base + 7, base + 8);
+        s.torsion_spring = V(base + 9, base + 10, base + 11);
+        s.sliding_yielded = lane % 2 == 1;
+        s.in_contact = lane != 2;
+        from[lane] = &s;
+        to[lane] = &back[lane];
+      }
+      const ContactState<Pack> pack = gather_states<Law>(from);
+      scatter_states<Law>(pack, to);
+      for (int lane = 0; lane < kPackLanes; ++lane) {
+        EXPECT_EQ(pack.plastic_overlap.lane(lane), states[lane].plastic_overlap);
+        EXPECT_EQ(lane_of(pack.sliding_spring, lane), states[lane].sliding_spring);
+        EXPECT_EQ(lane_of(pack.rolling_spring, lane), states[lane].rolling_spring);
+        EXPECT_EQ(lane_of(pack.torsion_spring, lane), states[lane].torsion_spring);
+        EXPECT_EQ(back[lane].plastic_overlap, states[lane].plastic_overlap);
+        EXPECT_EQ(back[lane].sliding_spring, states[lane].sliding_spring);
+        EXPECT_EQ(back[lane].rolling_spring, states[lane].rolling_spring);
+        EXPECT_EQ(back[lane].torsion_spring, states[lane].torsion_spring);
+        EXPECT_EQ(back[lane].sliding_yielded, states[lane].sliding_yielded);
+        EXPECT_EQ(back[lane].in_contact, states[lane].in_contact);
+        // The plastic law's history (either form) carries the largest overlap too.
+        EXPECT_EQ(pack.max_overlap.lane(lane), states[lane].max_overlap);
+        EXPECT_EQ(back[lane].max_overlap, states[lane].max_overlap);
+      }
+    }
+  });
+  EXPECT_TRUE(ran);
+}
+
 }  // namespace
 }  // namespace contactcal

@@ -122,6 +122,27 @@ CONTACTCAL_INLINE void start_totals(const BodyLoads& c, const Law& wall_law, std
   c.total_force[p] = force;
   c.total_torque[p] = wall_torque + indenter_torque;
 }
+
+// The bodies of kPackLanes contacts as packs (body_of(lane): a HotBody), each field by one
+// transpose of four rows (HotBody's layout: bed.h): the values of pack_of lane by lane in fewer
+// instructions, and without pack_of's scalar stores that its wide loads then wait for.
+struct PackedBodies {
+  Vec3<Pack> position, predicted_velocity, predicted_spin, velocity, spin;
+  Pack radius, mass;
+};
+template <class BodyOf>
+CONTACTCAL_INLINE PackedBodies packed_bodies(const BodyOf& body_of) {
+  using Body = std::remove_cvref_t<decltype(body_of(0))>;
+  const auto field = [&](Vec3<double> Body::*member) {
+    return vector_pack_at([&](int lane) { return (body_of(lane).*member).data(); });
+  };
+  // spin.y, spin.z, radius, mass
+  const std::array<Pack, 4> tail = transposed({&body_of(0).radius - 2, &body_of(1).radius - 2,
+                                               &body_of(2).radius - 2, &body_of(3).radius - 2});
+  return PackedBodies{field(&Body::position), field(&Body::predicted_velocity),
+                      field(&Body::predicted_spin), field(&Body::velocity), field(&Body::spin),
+                      tail[2], tail[3]};
+}
 }  // namespace
 
 double BedConfig::box_side() const {
@@ -748,24 +769,15 @@ bool Bed::compute_forces(double history_dt, bool pairs_up_to_date, bool hot_pack
               pair[lane] = active[std::min(start + lane, count - 1)];
             const auto i_of = [&](int lane) -> const HotBody& { return hot[first[pair[lane]]]; };
             const auto j_of = [&](int lane) -> const HotBody& { return hot[second[pair[lane]]]; };
+            const PackedBodies i = packed_bodies(i_of), j = packed_bodies(j_of);
+            // j's image: the same sum per lane as j.position + offset one pair at a time.
             const auto g = sphere_sphere_geometry<Pack>(
-                vector_pack_of([&](int l) { return i_of(l).position; }),
-                pack_of([&](int l) { return i_of(l).radius; }),
-                pack_of([&](int l) { return i_of(l).mass; }),
-                vector_pack_of(
-                    [&](int l) { return Vec3<double>(j_of(l).position + offset[pair[l]]); }),
-                pack_of([&](int l) { return j_of(l).radius; }),
-                pack_of([&](int l) { return j_of(l).mass; }));
-            const auto kinematics = packed.kinematics(
-                g, vector_pack_of([&](int l) { return i_of(l).predicted_velocity; }),
-                vector_pack_of([&](int l) { return i_of(l).predicted_spin; }),
-                vector_pack_of([&](int l) { return j_of(l).predicted_velocity; }),
-                vector_pack_of([&](int l) { return j_of(l).predicted_spin; }));
-            const auto moved = packed.kinematics(
-                g, vector_pack_of([&](int l) { return i_of(l).velocity; }),
-                vector_pack_of([&](int l) { return i_of(l).spin; }),
-                vector_pack_of([&](int l) { return j_of(l).velocity; }),
-                vector_pack_of([&](int l) { return j_of(l).spin; }));
+                i.position, i.radius, i.mass,
+                Vec3<Pack>(j.position + vector_pack_of([&](int l) { return offset[pair[l]]; })),
+                j.radius, j.mass);
+            const auto kinematics = packed.kinematics(g, i.predicted_velocity, i.predicted_spin,
+                                                      j.predicted_velocity, j.predicted_spin);
+            const auto moved = packed.kinematics(g, i.velocity, i.spin, j.velocity, j.spin);
             std::array<ContactState<double>*, kPackLanes> lane_states;
             for (int lane = 0; lane < kPackLanes; ++lane) lane_states[lane] = &states[pair[lane]];
             ContactState<Pack> state = gather_states<Law>(lane_states);

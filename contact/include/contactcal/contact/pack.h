@@ -17,6 +17,7 @@
 // double); tests/pack_test.cpp measures how far a pack lane and the one-contact law differ.
 #pragma once
 
+#include <array>
 #include <cmath>
 #include <cstdint>
 #include <immintrin.h>
@@ -146,6 +147,27 @@ CONTACTCAL_INLINE PackMask mask_of(F&& f) {
   return [&]<int... Lane>(std::integer_sequence<int, Lane...>) {
     return PackMask(PackMask::Bits{-static_cast<std::int64_t>(static_cast<bool>(f(Lane)))...});
   }(std::make_integer_sequence<int, kPackLanes>());
+}
+
+// Four rows of four doubles turned into four packs: lane l of pack e holds row[l][e] (a 4x4
+// transpose). Each row points to four readable doubles. Four loads and eight shuffles, where
+// pack_of over the sixteen values takes sixteen scalar loads and twelve inserts.
+CONTACTCAL_INLINE std::array<Pack, 4> transposed(const double* const (&row)[kPackLanes]) {
+  static_assert(kPackLanes == 4, "a 4x4 transpose");
+#if defined(__AVX__)
+  const __m256d r0 = _mm256_loadu_pd(row[0]), r1 = _mm256_loadu_pd(row[1]);
+  const __m256d r2 = _mm256_loadu_pd(row[2]), r3 = _mm256_loadu_pd(row[3]);
+  const __m256d low01 = _mm256_unpacklo_pd(r0, r1), high01 = _mm256_unpackhi_pd(r0, r1);
+  const __m256d low23 = _mm256_unpacklo_pd(r2, r3), high23 = _mm256_unpackhi_pd(r2, r3);
+  return {Pack(_mm256_permute2f128_pd(low01, low23, 0x20)),
+          Pack(_mm256_permute2f128_pd(high01, high23, 0x20)),
+          Pack(_mm256_permute2f128_pd(low01, low23, 0x31)),
+          Pack(_mm256_permute2f128_pd(high01, high23, 0x31))};
+#else
+  std::array<Pack, 4> e;
+  for (int k = 0; k < 4; ++k) e[k] = pack_of([&](int lane) { return row[lane][k]; });
+  return e;
+#endif
 }
 
 // Parameters are broadcast: every lane holds the same value.

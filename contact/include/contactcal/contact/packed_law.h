@@ -47,6 +47,14 @@ CONTACTCAL_INLINE Vec3<Pack> vector_pack_of(F&& f) {
                     pack_of([&](int lane) { return f(lane).y(); }),
                     pack_of([&](int lane) { return f(lane).z(); }));
 }
+// vector_pack_of for vectors that each have at least one more double after them in memory
+// (x_of(lane) points to the x of lane's vector; the fourth double read is not used): one
+// transpose of four loads.
+template <class F>
+CONTACTCAL_INLINE Vec3<Pack> vector_pack_at(F&& x_of) {
+  const std::array<Pack, 4> e = transposed({x_of(0), x_of(1), x_of(2), x_of(3)});
+  return Vec3<Pack>(e[0], e[1], e[2]);
+}
 CONTACTCAL_INLINE Vec3<double> lane_of(const Vec3<Pack>& v, int lane) {
   return Vec3<double>(v.x().lane(lane), v.y().lane(lane), v.z().lane(lane));
 }
@@ -71,22 +79,33 @@ struct HistoryFields<FixedSlotLaw<double, Normal, Adhesion, Sliding, Rolling, To
 
 // The histories of kPackLanes contacts, states[lane], as one pack history, and back: the fields
 // `Law` uses (HistoryFields); the pack holds the initial values of the others.
+// The vectors are read by vector_pack_at: each has the next field (the last, the flags) after it.
+static_assert(sizeof(ContactState<double>) == 18 * sizeof(double),
+              "ContactState<double>: 2 doubles, 5 vectors, the flags; gather_states reads past "
+              "each vector into the next field");
 template <class Law, class States>
 CONTACTCAL_INLINE ContactState<Pack> gather_states(const States& states) {
   using Fields = HistoryFields<Law>;
   ContactState<Pack> s;
-  if constexpr (Fields::plastic)
-    s.plastic_overlap = pack_of([&](int lane) { return states[lane]->plastic_overlap; });
-  if constexpr (Fields::largest_overlap)
-    s.max_overlap = pack_of([&](int lane) { return states[lane]->max_overlap; });
-  s.sliding_spring = vector_pack_of([&](int lane) { return states[lane]->sliding_spring; });
+  if constexpr (Fields::plastic || Fields::largest_overlap) {
+    // plastic_overlap, max_overlap and the sliding spring's x and y
+    const std::array<Pack, 4> head =
+        transposed({&states[0]->plastic_overlap, &states[1]->plastic_overlap,
+                    &states[2]->plastic_overlap, &states[3]->plastic_overlap});
+    if constexpr (Fields::plastic) s.plastic_overlap = head[0];
+    if constexpr (Fields::largest_overlap) s.max_overlap = head[1];
+  }
+  const auto vector_of = [&](Vec3<double> ContactState<double>::*field) {
+    return vector_pack_at([&](int lane) { return ((*states[lane]).*field).data(); });
+  };
+  s.sliding_spring = vector_of(&ContactState<double>::sliding_spring);
   if constexpr (Fields::rolling)
-    s.rolling_spring = vector_pack_of([&](int lane) { return states[lane]->rolling_spring; });
+    s.rolling_spring = vector_of(&ContactState<double>::rolling_spring);
   if constexpr (Fields::torsion)
-    s.torsion_spring = vector_pack_of([&](int lane) { return states[lane]->torsion_spring; });
+    s.torsion_spring = vector_of(&ContactState<double>::torsion_spring);
   if constexpr (Fields::tangential_force) {
-    s.tangential_force = vector_pack_of([&](int lane) { return states[lane]->tangential_force; });
-    s.reversal_force = vector_pack_of([&](int lane) { return states[lane]->reversal_force; });
+    s.tangential_force = vector_of(&ContactState<double>::tangential_force);
+    s.reversal_force = vector_of(&ContactState<double>::reversal_force);
     s.virgin_tangential_loading =
         mask_of([&](int lane) { return states[lane]->virgin_tangential_loading; });
   }

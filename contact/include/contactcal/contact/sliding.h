@@ -88,8 +88,10 @@ struct LinearSliding {
             self.mu);
   }
 
-  Vec3<T> force(const ContactGeometry<T>&, const Vec3<T>& velocity, const Vec3<T>& increment,
-                const T& normal_load, ContactState<T>& s) const {
+  // Inlined by name: the bed's flattened packed pair loop had called it out of line (GCC 12).
+  CONTACTCAL_INLINE Vec3<T> force(const ContactGeometry<T>&, const Vec3<T>& velocity,
+                                  const Vec3<T>& increment, const T& normal_load,
+                                  ContactState<T>& s) const {
     return spring_dashpot_with_yield(stiffness, damping, T(mu * normal_load), velocity, increment,
                                      s.sliding_spring, s.sliding_yielded);
   }
@@ -121,8 +123,9 @@ struct MindlinSliding {
             self.mu);
   }
 
-  Vec3<T> force(const ContactGeometry<T>& g, const Vec3<T>& velocity, const Vec3<T>& increment,
-                const T& normal_load, ContactState<T>& s) const {
+  CONTACTCAL_INLINE Vec3<T> force(const ContactGeometry<T>& g, const Vec3<T>& velocity,
+                                  const Vec3<T>& increment, const T& normal_load,
+                                  ContactState<T>& s) const {
     // Eq. 12
     const T stiffness = 8.0 * shear_modulus * g.contact_radius();
     return spring_dashpot_with_yield(stiffness, damping, T(mu * normal_load), velocity, increment,

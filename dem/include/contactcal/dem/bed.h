@@ -365,6 +365,9 @@ class Bed {
     Vec3<double> position, predicted_velocity, predicted_spin, velocity, spin;
     double radius, mass;
   };
+  // No padding: the packed pair loop loads four doubles from each vector (the fourth unused)
+  // and radius and mass with the two doubles before them (compute_forces, transposed).
+  static_assert(sizeof(HotBody) == 17 * sizeof(double));
   std::vector<HotBody> hot_;
   PairList pairs_;
   // The pair loop's thread shares, pair_share_[t] .. pair_share_[t + 1], for the list of rebuild

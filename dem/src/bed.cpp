@@ -123,22 +123,21 @@ CONTACTCAL_INLINE void start_totals(const BodyLoads& c, const Law& wall_law, std
   c.total_torque[p] = wall_torque + indenter_torque;
 }
 
-// The bodies of kPackLanes contacts as packs (body_of(lane): a HotBody), each field by one
+// The bodies of kPackLanes contacts as packs (body[lane]: a HotBody), each field by one
 // transpose of four rows (HotBody's layout: bed.h): the values of pack_of lane by lane in fewer
 // instructions, and without pack_of's scalar stores that its wide loads then wait for.
 struct PackedBodies {
   Vec3<Pack> position, predicted_velocity, predicted_spin, velocity, spin;
   Pack radius, mass;
 };
-template <class BodyOf>
-CONTACTCAL_INLINE PackedBodies packed_bodies(const BodyOf& body_of) {
-  using Body = std::remove_cvref_t<decltype(body_of(0))>;
+template <class Body>
+CONTACTCAL_INLINE PackedBodies packed_bodies(const std::array<const Body*, kPackLanes>& body) {
   const auto field = [&](Vec3<double> Body::*member) {
-    return vector_pack_at([&](int lane) { return (body_of(lane).*member).data(); });
+    return vector_pack_at([&](int lane) { return (body[lane]->*member).data(); });
   };
   // spin.y, spin.z, radius, mass
-  const std::array<Pack, 4> tail = transposed({&body_of(0).radius - 2, &body_of(1).radius - 2,
-                                               &body_of(2).radius - 2, &body_of(3).radius - 2});
+  const std::array<Pack, 4> tail = transposed({&body[0]->radius - 2, &body[1]->radius - 2,
+                                               &body[2]->radius - 2, &body[3]->radius - 2});
   return PackedBodies{field(&Body::position), field(&Body::predicted_velocity),
                       field(&Body::predicted_spin), field(&Body::velocity), field(&Body::spin),
                       tail[2], tail[3]};
@@ -703,8 +702,7 @@ bool Bed::compute_forces(double history_dt, bool pairs_up_to_date, bool hot_pack
         return !engaged[k] && (a.position - image).squaredNorm() >= reach * reach;
       };
       // f_i . l_ij over x and y, for lateral_stress (l_ij = x_i - image of x_j).
-      const auto virial_of = [](const Vec3<double>& force, const Vec3<double>& centre,
-                                const Vec3<double>& image) {
+      const auto virial_of = [](const auto& force, const auto& centre, const auto& image) {
         return force.x() * (centre.x() - image.x()) + force.y() * (centre.y() - image.y());
       };
       // Each thread a contiguous share of the list, balanced on the work (balance_pair_shares,
@@ -754,27 +752,38 @@ bool Bed::compute_forces(double history_dt, bool pairs_up_to_date, bool hot_pack
         const auto packed = packed_law(pair_evaluate);
         constexpr std::size_t kBlock = 256;
         for (std::size_t block_start = begin; block_start < end; block_start += kBlock) {
-          std::array<std::uint32_t, kBlock> active;
+          // The block's engaged pairs and their bodies, padded to whole packs.
+          std::array<std::uint32_t, kBlock + kPackLanes> active;
+          std::array<const HotBody*, kBlock + kPackLanes> active_i, active_j;
           int count = 0;
           const std::size_t block_end = std::min(end, block_start + kBlock);
           for (std::size_t k = block_start; k < block_end; ++k) {
             const HotBody& a = hot[first[k]];
             const HotBody& b = hot[second[k]];
             if (passed_over(k, a, b, b.position + offset[k])) continue;
-            active[count++] = static_cast<std::uint32_t>(k);
+            active[count] = static_cast<std::uint32_t>(k);
+            active_i[count] = &a;
+            active_j[count++] = &b;
+          }
+          for (int extra = count; count > 0 && extra % kPackLanes != 0; ++extra) {
+            active[extra] = active[count - 1];
+            active_i[extra] = active_i[count - 1];
+            active_j[extra] = active_j[count - 1];
           }
           for (int start = 0; start < count; start += kPackLanes) {
             std::array<std::uint32_t, kPackLanes> pair;
-            for (int lane = 0; lane < kPackLanes; ++lane)
-              pair[lane] = active[std::min(start + lane, count - 1)];
-            const auto i_of = [&](int lane) -> const HotBody& { return hot[first[pair[lane]]]; };
-            const auto j_of = [&](int lane) -> const HotBody& { return hot[second[pair[lane]]]; };
-            const PackedBodies i = packed_bodies(i_of), j = packed_bodies(j_of);
-            // j's image: the same sum per lane as j.position + offset one pair at a time.
-            const auto g = sphere_sphere_geometry<Pack>(
-                i.position, i.radius, i.mass,
-                Vec3<Pack>(j.position + vector_pack_of([&](int l) { return offset[pair[l]]; })),
-                j.radius, j.mass);
+            std::array<const HotBody*, kPackLanes> i_body, j_body;
+            for (int lane = 0; lane < kPackLanes; ++lane) {
+              pair[lane] = active[start + lane];
+              i_body[lane] = active_i[start + lane];
+              j_body[lane] = active_j[start + lane];
+            }
+            const PackedBodies i = packed_bodies(i_body), j = packed_bodies(j_body);
+            // j's image: per lane the same sum as j.position + offset one pair at a time.
+            const Vec3<Pack> image(
+                j.position + vector_pack_of([&](int l) { return offset[pair[l]]; }));
+            const auto g =
+                sphere_sphere_geometry<Pack>(i.position, i.radius, i.mass, image, j.radius, j.mass);
             const auto kinematics = packed.kinematics(g, i.predicted_velocity, i.predicted_spin,
                                                       j.predicted_velocity, j.predicted_spin);
             const auto moved = packed.kinematics(g, i.velocity, i.spin, j.velocity, j.spin);
@@ -783,14 +792,14 @@ bool Bed::compute_forces(double history_dt, bool pairs_up_to_date, bool hot_pack
             ContactState<Pack> state = gather_states<Law>(lane_states);
             const auto f = packed(g, kinematics, state, dt, kelvin, &moved);
             scatter_states<Law>(state, lane_states);
+            const Pack pair_virial = virial_of(f.force_on_i, i.position, image);
             const int lanes = std::min(kPackLanes, count - start);
             for (int lane = 0; lane < lanes; ++lane) {
               const std::size_t k = pair[lane];
-              const Vec3<double> force_on_i = lane_of(f.force_on_i, lane);
-              add_pair(k, force_on_i, lane_of(f.torque_on_i, lane), lane_of(f.torque_on_j, lane));
+              add_pair(k, lane_of(f.force_on_i, lane), lane_of(f.torque_on_i, lane),
+                       lane_of(f.torque_on_j, lane));
               engaged[k] = f.active.lane(lane);
-              const Vec3<double> image = j_of(lane).position + offset[k];
-              virial[k] = engaged[k] ? virial_of(force_on_i, i_of(lane).position, image) : 0.0;
+              virial[k] = engaged[k] ? pair_virial.lane(lane) : 0.0;
             }
           }
         }

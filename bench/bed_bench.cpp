@@ -82,6 +82,7 @@ Bed tiled(const Bed& source, const ParameterSet& law, int nx, int nz, int thread
 struct Rate {
   double particle_steps_per_second = 0.0;
   double contacts_per_particle = 0.0;
+  double list_pairs_per_particle = 0.0;  // pairs in the Verlet list (each once), as LAMMPS's half list
   double steps_per_rebuild = 0.0;  // of the pair list, over the timed steps
 };
 
@@ -98,7 +99,9 @@ Rate measure(Bed& bed, int steps) {
   }
   const double rebuilds = static_cast<double>(bed.rebuilds() - rebuilds_before);
   return {static_cast<double>(steps) * static_cast<double>(bed.particles().size()) / best,
-          bed.coordination_number(), rebuilds > 0.0 ? 3.0 * steps / rebuilds : kInfinity};
+          bed.coordination_number(),
+          static_cast<double>(bed.pairs().i.size()) / static_cast<double>(bed.particles().size()),
+          rebuilds > 0.0 ? 3.0 * steps / rebuilds : kInfinity};
 }
 
 void write_lammps(const Bed& bed, const ParameterSet& law, const std::filesystem::path& dir,
@@ -167,7 +170,7 @@ int main(int argc, char** argv) {
     if (!lammps.empty()) write_lammps(settled.bed, linear_law(), lammps, base_steps);
     std::cout << "bed benchmark: settled bed of " << settled.bed.particles().size()
               << " particles, time step " << settled.bed.time_step() << " s\n";
-    std::cout << "law     particles  threads  M particle-steps/s  ns/particle-step  contacts/particle  steps/rebuild  pair loop\n";
+    std::cout << "law     particles  threads  M particle-steps/s  ns/particle-step  contacts/particle  list pairs/particle  steps/rebuild  pair loop\n";
     struct Case {
       std::string law;
       int nx, nz;
@@ -214,6 +217,7 @@ int main(int argc, char** argv) {
                   << std::setprecision(2) << std::setw(20) << rate.particle_steps_per_second / 1e6
                   << std::setprecision(1) << std::setw(18) << 1e9 / rate.particle_steps_per_second
                   << std::setprecision(2) << std::setw(19) << rate.contacts_per_particle
+                  << std::setw(21) << rate.list_pairs_per_particle
                   << std::setprecision(0) << std::setw(15) << rate.steps_per_rebuild
                   << (bed.pairs_in_packs() ? "  packs" : "  one at a time") << "\n"
                   << std::defaultfloat;

@@ -123,6 +123,7 @@ CONTACTCAL_INLINE void start_totals(const BodyLoads& c, const Law& wall_law, std
   c.total_torque[p] = wall_torque + indenter_torque;
 }
 
+#if defined(CONTACTCAL_PACKED_PAIR_LOOP)
 // The bodies of kPackLanes contacts as packs (body[lane]: a HotBody), each field by one
 // transpose of four rows (HotBody's layout: bed.h): the values of pack_of lane by lane in fewer
 // instructions, and without pack_of's scalar stores that its wide loads then wait for.
@@ -142,6 +143,8 @@ CONTACTCAL_INLINE PackedBodies packed_bodies(const std::array<const Body*, kPack
                       field(&Body::predicted_spin), field(&Body::velocity), field(&Body::spin),
                       tail[2], tail[3]};
 }
+#endif
+
 }  // namespace
 
 double BedConfig::box_side() const {

@@ -77,12 +77,14 @@ struct HistoryFields<FixedSlotLaw<double, Normal, Adhesion, Sliding, Rolling, To
       std::is_same_v<Sliding, MindlinDeresiewiczSliding<double>>;
 };
 
-// The histories of kPackLanes contacts, states[lane], as one pack history, and back: the fields
-// `Law` uses (HistoryFields); the pack holds the initial values of the others.
-// The vectors are read by vector_pack_at: each has the next field (the last, the flags) after it.
+// gather_states reads each vector by vector_pack_at, with the next field after it (after the
+// last, the flags) and the two leading doubles with the sliding spring's x and y.
 static_assert(sizeof(ContactState<double>) == 18 * sizeof(double),
               "ContactState<double>: 2 doubles, 5 vectors, the flags; gather_states reads past "
               "each vector into the next field");
+
+// The histories of kPackLanes contacts, states[lane], as one pack history, and back: the fields
+// `Law` uses (HistoryFields); the pack holds the initial values of the others.
 template <class Law, class States>
 CONTACTCAL_INLINE ContactState<Pack> gather_states(const States& states) {
   using Fields = HistoryFields<Law>;

@@ -795,6 +795,7 @@ bool Bed::compute_forces(double history_dt, bool pairs_up_to_date, bool hot_pack
             ContactState<Pack> state = gather_states<Law>(lane_states);
             const auto f = packed(g, kinematics, state, dt, kelvin, &moved);
             scatter_states<Law>(state, lane_states);
+            // virial_of on the pack: per lane the operations of one pair at a time.
             const Pack pair_virial = virial_of(f.force_on_i, i.position, image);
             const int lanes = std::min(kPackLanes, count - start);
             for (int lane = 0; lane < lanes; ++lane) {

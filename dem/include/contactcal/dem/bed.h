@@ -366,7 +366,7 @@ class Bed {
     double radius, mass;
   };
   // No padding: the packed pair loop loads four doubles from each vector (the fourth unused)
-  // and radius and mass with the two doubles before them (compute_forces, transposed).
+  // and radius and mass with the two doubles before them (packed_bodies in bed.cpp).
   static_assert(sizeof(HotBody) == 17 * sizeof(double));
   std::vector<HotBody> hot_;
   PairList pairs_;

@@ -40,6 +40,13 @@ contactcal_test(sinter_test)
 contactcal_test(parameters_test)
 contactcal_test(contact_model_test)
 contactcal_test(pack_test)
+# With the bed's pack options, so that the AVX path of the packs' transposes and arithmetic is
+# tested directly (the sanitizer build, whose options are empty, tests the portable path).
+# Its own flags, so not the other tests' precompiled header (GCC would refuse it with a warning).
+if(CONTACTCAL_PACK_OPTIONS)
+  target_compile_options(pack_test PRIVATE ${CONTACTCAL_PACK_OPTIONS})
+  set_target_properties(pack_test PROPERTIES DISABLE_PRECOMPILE_HEADERS ON)
+endif()
 contactcal_test(integrator_test)
 contactcal_test(impact_test)
 contactcal_test(parameter_file_test)

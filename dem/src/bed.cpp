@@ -900,46 +900,52 @@ void Bed::step() {
   indenter_centre_ += dt * indenter_velocity_;
   const BodyLoads body_loads = body_loads_for(dt);
   with_loop_law(wall_law_, [&](const auto& wall_evaluate) CONTACTCAL_FLATTEN {
-    // Local pointers, as in the pair loop (compute_forces).
-    const BodyLoads loads = body_loads;
-    const double* const inverse_mass = P.inverse_mass.data();
-    const double* const inverse_inertia = P.inverse_inertia.data();
-    const double* const radius = P.radius.data();
-    const double* const mass = P.mass.data();
-    const Vec3<double>* const force = P.force.data();
-    const Vec3<double>* const torque = P.torque.data();
-    const Vec3<double>* const built_at = built_at_.data();
-    Vec3<double>* const position = P.position.data();
-    Vec3<double>* const velocity = P.velocity.data();
-    Vec3<double>* const spin = P.spin.data();
-    Vec3<double>* const predicted_velocity = P.predicted_velocity.data();
-    Vec3<double>* const predicted_spin = P.predicted_spin.data();
-    HotBody* const hot = hot_.data();
     double move_squared = 0.0;  // a local: OpenMP reduces into it, not through a reference
-#pragma omp parallel for schedule(static) num_threads(threads_) reduction(max : move_squared)
-    for (std::size_t p = 0; p < n; ++p) {
-      const Vec3<double> dv = (half * inverse_mass[p]) * force[p];
-      const Vec3<double> dw = (half * inverse_inertia[p]) * torque[p];
-      const Vec3<double> v = velocity[p] + dv, w = spin[p] + dw;
-      const Vec3<double> x = position[p] + dt * v;
-      velocity[p] = v;
-      spin[p] = w;
-      position[p] = x;
-      predicted_velocity[p] = v + dv;
-      predicted_spin[p] = w + dw;
-      // pack_hot, from the values at hand: calling it reloads the arrays (callgrind: the drift
-      // then takes 240 M instructions instead of 156 M, bed_bench --only linear:1:1 --quick).
-      hot[p] = {.position = x,
-                .predicted_velocity = v + dv,
-                .predicted_spin = w + dw,
-                .velocity = v,
-                .spin = w,
-                .radius = radius[p],
-                .mass = mass[p]};
-      // After the old force was read: the totals of the new step begin here.
-      start_totals(loads, wall_evaluate, p, hot[p]);
-      if (list_built)
-        move_squared = std::max(move_squared, (x - built_at[p]).squaredNorm());
+#pragma omp parallel num_threads(threads_) reduction(max : move_squared)
+    {
+      // Each thread's own copies of the loads, pointers and step sizes, as in the pair loop
+      // (compute_forces): read through the parallel region's shared variables they were loaded
+      // again after every store of a vector (an Eigen packet may alias anything).
+      const BodyLoads loads = body_loads;
+      const double half_step = half, step = dt;
+      const bool check_moves = list_built;
+      const double* const inverse_mass = P.inverse_mass.data();
+      const double* const inverse_inertia = P.inverse_inertia.data();
+      const double* const radius = P.radius.data();
+      const double* const mass = P.mass.data();
+      const Vec3<double>* const force = P.force.data();
+      const Vec3<double>* const torque = P.torque.data();
+      const Vec3<double>* const built_at = built_at_.data();
+      Vec3<double>* const position = P.position.data();
+      Vec3<double>* const velocity = P.velocity.data();
+      Vec3<double>* const spin = P.spin.data();
+      Vec3<double>* const predicted_velocity = P.predicted_velocity.data();
+      Vec3<double>* const predicted_spin = P.predicted_spin.data();
+      HotBody* const hot = hot_.data();
+#pragma omp for schedule(static)
+      for (std::size_t p = 0; p < n; ++p) {
+        const Vec3<double> dv = (half_step * inverse_mass[p]) * force[p];
+        const Vec3<double> dw = (half_step * inverse_inertia[p]) * torque[p];
+        const Vec3<double> v = velocity[p] + dv, w = spin[p] + dw;
+        const Vec3<double> x = position[p] + step * v;
+        velocity[p] = v;
+        spin[p] = w;
+        position[p] = x;
+        predicted_velocity[p] = v + dv;
+        predicted_spin[p] = w + dw;
+        // pack_hot, from the values at hand: calling it reloads the arrays (callgrind: the drift
+        // then takes 240 M instructions instead of 156 M, bed_bench --only linear:1:1 --quick).
+        hot[p] = {.position = x,
+                  .predicted_velocity = v + dv,
+                  .predicted_spin = w + dw,
+                  .velocity = v,
+                  .spin = w,
+                  .radius = radius[p],
+                  .mass = mass[p]};
+        // After the old force was read: the totals of the new step begin here.
+        start_totals(loads, wall_evaluate, p, hot[p]);
+        if (check_moves) move_squared = std::max(move_squared, (x - built_at[p]).squaredNorm());
+      }
     }
     largest_move_squared = move_squared;
   });

@@ -545,40 +545,39 @@ TEST(Bed, CheckpointsKeepOnlyTheLatestRestartAndNeverTheInput) {
   std::filesystem::remove_all(dir);
 }
 
+// The InputError message read_restart gives for `path` (a failure if it reads the file).
+std::string restart_error(const std::filesystem::path& path) {
+  try {
+    read_restart(path);
+  } catch (const InputError& e) {
+    return e.what();
+  }
+  ADD_FAILURE() << path << " was read without an error";
+  return "";
+}
+
 TEST(Bed, RestartFileErrorsNameTheFileAndWhatWasFound) {
   const auto dir = scratch("bad_restart");
   std::filesystem::create_directories(dir);
   const auto bad = dir / "restart.bin";
   { std::ofstream(bad) << "not a restart"; }
-  try {
-    read_restart(bad);
-    FAIL() << "no error";
-  } catch (const InputError& e) {
-    EXPECT_NE(std::string(e.what()).find(bad.string()), std::string::npos) << e.what();
-    EXPECT_NE(std::string(e.what()).find("CCBEDRS4"), std::string::npos) << e.what();
-  }
+  const std::string garbage = restart_error(bad);
+  EXPECT_NE(garbage.find(bad.string()), std::string::npos) << garbage;
+  EXPECT_NE(garbage.find("CCBEDRS4"), std::string::npos) << garbage;
   // A file of the previous format (the pair loads per pair, session 13 and before) is named as
   // such, not as garbage.
   { std::ofstream(bad, std::ios::binary) << "CCBEDRS2" << std::string(64, '\0'); }
-  try {
-    read_restart(bad);
-    FAIL() << "no error";
-  } catch (const InputError& e) {
-    EXPECT_EQ(std::string(e.what()),
-              bad.string() + ": a bed restart file of an earlier contactcal (format CCBEDRS2; "
-                             "this one reads CCBEDRS3 and CCBEDRS4): run its stages again from "
-                             "the start");
-  }
+  EXPECT_EQ(restart_error(bad),
+            bad.string() +
+                ": a bed restart file of an earlier contactcal (format CCBEDRS2; "
+                "this one reads CCBEDRS3 and CCBEDRS4): run its stages again from "
+                "the start");
   // A header with no room for the checksum after it.
   { std::ofstream(bad, std::ios::binary) << "CCBEDRS4" << std::string(4, '\0'); }
-  try {
-    read_restart(bad);
-    FAIL() << "no error";
-  } catch (const InputError& e) {
-    EXPECT_EQ(std::string(e.what()),
-              bad.string() + ": restart file is truncated at byte 12: expected the 8-byte header "
-                             "and an 8-byte checksum, found 12 bytes in all");
-  }
+  EXPECT_EQ(restart_error(bad),
+            bad.string() +
+                ": restart file is truncated at byte 12: expected the 8-byte header "
+                "and an 8-byte checksum, found 12 bytes in all");
   // A restart file cut short or overwritten: its checksum no longer matches.
   BedRun run(bed_contact(), small_bed(20), {Stage::deposit});
   run.bed.insert_random();
@@ -586,15 +585,11 @@ TEST(Bed, RestartFileErrorsNameTheFileAndWhatWasFound) {
   write_restart(good, run);
   const auto size = std::filesystem::file_size(good);
   std::filesystem::resize_file(good, size - 10);
-  try {
-    read_restart(good);
-    FAIL() << "no error";
-  } catch (const InputError& e) {
-    EXPECT_EQ(std::string(e.what()),
-              good.string() + ": restart file is damaged (its checksum does not match its " +
-                  std::to_string(size - 10) + " bytes; truncated or overwritten): continue from "
-                  "another restart file of the run if there is one, or run its stages again");
-  }
+  EXPECT_EQ(restart_error(good),
+            good.string() + ": restart file is damaged (its checksum does not match its " +
+                std::to_string(size - 10) +
+                " bytes; truncated or overwritten): continue from "
+                "another restart file of the run if there is one, or run its stages again");
   // Of format 3 (no checksum; sessions 14 and 15 wrote it): the same file without its last 8
   // bytes and with the old header is read as before; cut short, it says where.
   write_restart(good, run);
@@ -611,12 +606,8 @@ TEST(Bed, RestartFileErrorsNameTheFileAndWhatWasFound) {
   for (std::size_t p = 0; p < run.bed.particles().size(); ++p)
     ASSERT_EQ(restored.bed.particles().position[p], run.bed.particles().position[p]);
   { std::ofstream(bad, std::ios::binary) << old_format.substr(0, old_format.size() - 10); }
-  try {
-    read_restart(bad);
-    FAIL() << "no error";
-  } catch (const InputError& e) {
-    EXPECT_NE(std::string(e.what()).find("truncated at byte"), std::string::npos) << e.what();
-  }
+  const std::string cut = restart_error(bad);
+  EXPECT_NE(cut.find("truncated at byte"), std::string::npos) << cut;
   std::filesystem::remove_all(dir);
 }
 

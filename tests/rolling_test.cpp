@@ -77,5 +77,24 @@ TEST(Rolling, HalvingTheStepChangesTheMeanForceByLessThanOnePercent) {
               1.0, 0.01);
 }
 
+TEST(Rolling, QuasiStaticSolveFindsTheStickWindowBetweenTwoSlidingStates) {
+  // Silicon against silicon, no adhesion, 1 mN. The speed sets only the step's duration here
+  // (quasi-static, no dashpots), that is the round-off of the increments: at 5 cm/s (and at
+  // 3 cm/s after a change of round-off in the yield law) the solve had swung for 300 iterations
+  // between the particle rolled back, the top contact sliding one way, and rolled on, sliding the
+  // other, and failed. Each speed now gives Eq. 14's mu_ro f_n (lambda = r) within 1%, rolling.
+  ParameterSet contact = rolling_contact(testing::silicon_100(), LengthScale::radius);
+  contact.contact.adhesion = NoAdhesion<double>{};
+  RollingConfig config = testing::with_defaults<RollingConfig>();
+  config.normal_load = 1e-3;
+  for (const double speed : {0.01, 0.03, 0.05, 0.1}) {
+    config.speed = speed;
+    const Curve c = simulate_rolling(contact, contact, config);
+    EXPECT_NEAR(c.result("mean_lateral_force").value / (kMuRolling * config.normal_load), 1.0, 0.01)
+        << "speed " << speed << " m/s";
+    EXPECT_LT(c.result("max_slip_ratio").value, 1e-3) << "speed " << speed << " m/s";
+  }
+}
+
 }  // namespace
 }  // namespace contactcal

@@ -427,6 +427,24 @@ int TwoBodySystem<T>::quasi_static_step() {
     return res.size() == 0 ||
            res.lpNorm<Eigen::Infinity>() <= tolerance * std::max(force_scale, largest_force_scale_);
   };
+  // The step t delta, t in (0, 1], of the smallest residual met in a bisection on
+  // g(t) = r(u + t delta) . delta, which falls from g(0) > 0 to g(1) < 0; `trial` holds its residual.
+  auto bisect_stick_window = [&](const Eigen::VectorXd& from, const Eigen::VectorXd& delta,
+                                 Eigen::VectorXd& trial) {
+    double low = 0.0, high = 1.0, best_t = 1.0, best = trial.norm();
+    for (int k = 0; k < 60; ++k) {
+      const double t = 0.5 * (low + high);
+      const Eigen::VectorXd at_t = residual(Eigen::VectorXd(from + t * delta));
+      if (at_t.norm() < best) {
+        best = at_t.norm();
+        best_t = t;
+        trial = at_t;
+        if (converged(at_t)) break;
+      }
+      (at_t.dot(delta) > 0.0 ? low : high) = t;
+    }
+    return Eigen::VectorXd(best_t * delta);
+  };
   // Pseudo-transient continuation (Kelley & Keyes 1998, SIAM J. Numer. Anal. 35:508): solve
   // (K + sigma I) du = r with the stiffness K = -dr/du. A large sigma moves each body a little
   // along the force on it (overdamped relaxation), which is safe where a contact has no stiffness
@@ -437,6 +455,8 @@ int TwoBodySystem<T>::quasi_static_step() {
   double sigma = pseudo_stiffness_;
   int iteration = 0;
   Eigen::MatrixXd stiffness(n, n);
+  // Set once a step lowers the residual by less than a thousandth of itself (see below).
+  bool stalled = false;
   for (; !converged(r); ++iteration) {
     if (iteration == 300)
       throw Error("no quasi-static equilibrium at t = " + detail::format_number(time_) +
@@ -458,13 +478,21 @@ int TwoBodySystem<T>::quasi_static_step() {
     // Trust-region control of sigma: a step is taken when the residual falls by at least a tenth
     // of what the linear model predicts (a yield kink inside the step breaks the model: the step
     // shrinks until it stays on one side of it).
+    const double residual_before = r.norm();
     for (int attempt = 0; attempt < 60; ++attempt) {
       Eigen::MatrixXd system_matrix = stiffness;
       system_matrix.diagonal().array() += sigma;
       Eigen::VectorXd delta = system_matrix.colPivHouseholderQr().solve(r);
       const double largest = delta.lpNorm<Eigen::Infinity>();
       if (largest > step_limit) delta *= step_limit / largest;
-      const Eigen::VectorXd trial_residual = residual(u + delta);
+      Eigen::VectorXd trial_residual = residual(u + delta);
+      // A stalled solve swings between two yielded states: a contact sliding at its limit one way
+      // and the other, with a narrow stick window between them along a direction in which the
+      // stiffness seen on either side is zero (a sliding contact between two rolling ones). No
+      // step length of the Newton-Kelley sequence lands in the window; the force along the step
+      // changes sign across it, so the window is found by bisection on that component.
+      if (stalled && r.dot(delta) > 0.0 && trial_residual.dot(delta) < 0.0)
+        delta = bisect_stick_window(u, delta, trial_residual);
       const double predicted = r.norm() - (r - stiffness * delta).norm();
       const double actual = r.norm() - trial_residual.norm();
       if (actual > 0.0 && actual >= 0.1 * predicted) {
@@ -476,6 +504,7 @@ int TwoBodySystem<T>::quasi_static_step() {
       sigma = std::max(4.0 * sigma, 1e-3 * largest_stiffness);
     }
     r = residual(u);
+    if (r.norm() > (1.0 - 1e-3) * residual_before) stalled = true;
   }
   pseudo_stiffness_ = sigma;
   last_increment_ = u;

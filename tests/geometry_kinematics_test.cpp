@@ -117,8 +117,8 @@ TEST(Kinematics, SmallTurnsOfTheSpringsKeepTheirLength) {
       EXPECT_EQ(rotated, series) << "angle " << angle;
     }
     const double twist_along = dot_of(twist, n);
-    const double p = (squared_norm_of(twist) - twist_along * twist_along) /
-                     (twist_along * twist_along);
+    const double p =
+        squared_norm_of(V(twist - twist_along * n)) / (twist_along * twist_along);
     if (p < 1e-6) {
       EXPECT_EQ(turned, V((twist_along * (1.0 + p * (0.5 - 0.125 * p))) * n)) << "angle " << angle;
     }

@@ -71,20 +71,20 @@ CONTACTCAL_INLINE Vec3<T> rotate_into_tangent_plane(const Vec3<T>& spring, const
 }
 
 // Keeps a torsion spring parallel to the current normal, with its signed length unchanged. Its
-// length |s| = |s.n| sqrt(1 + p), p = |s - (s.n) n|^2 / (s.n)^2, by the series 1 + p/2 - p^2/8 for
-// p < 1e-6 (as above).
+// length |s| = |s.n| sqrt(1 + p), p = |s_perp|^2 / (s.n)^2 with s_perp = s - (s.n) n, by the
+// series 1 + p/2 - p^2/8 for p < 1e-6 (as above). p is taken from the perpendicular part itself:
+// as (|s|^2 - (s.n)^2) / (s.n)^2 it would be the difference of two nearly equal squares, all
+// rounding noise (~1e-16) at the turns of one step, and never small enough for the shortcut.
 template <class T>
 CONTACTCAL_INLINE Vec3<T> rotate_onto_normal(const Vec3<T>& spring, const Vec3<T>& normal) {
   const T along = dot_of(spring, normal);
-  const T length_squared = squared_norm_of(spring);
-  // |p| < 1e-16: the series factor rounds to exactly 1 (as in rotate_into_tangent_plane).
-  if constexpr (is_plain_value<T>) {
-    const T along_squared = along * along;
-    const T excess = length_squared - along_squared;
-    if (all_lanes(along != 0.0 && max_of(excess, T(-excess)) < 1e-16 * along_squared))
+  const T along_squared = along * along;
+  const T perpendicular_squared = squared_norm_of(Vec3<T>(spring - along * normal));
+  // p < 1e-16: the series factor rounds to exactly 1 (as in rotate_into_tangent_plane).
+  if constexpr (is_plain_value<T>)
+    if (all_lanes(along != 0.0 && perpendicular_squared < 1e-16 * along_squared))
       return along * normal;
-  }
-  const T p = (length_squared - along * along) / (along * along);
+  const T p = perpendicular_squared / along_squared;
   const auto small_turn = along != 0.0 && p < 1e-6;
   const Vec3<T> series = (along * (1.0 + p * (0.5 - 0.125 * p))) * normal;
   if (all_lanes(small_turn)) return series;

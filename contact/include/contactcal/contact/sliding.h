@@ -37,16 +37,13 @@ CONTACTCAL_INLINE Vec3<T> spring_dashpot_with_yield(const T& stiffness, const T&
   using std::sqrt;
   const T magnitude = sqrt(magnitude_squared);
   // With s = limit / |f|: f' = s f and xi' = -(f' + gamma v) / k = s xi - (1 - s) (gamma / k) v.
-  // One division serves both: 1 / (|f| k) gives s = limit k / (|f| k) and 1 / k = |f| / (|f| k).
-  const T inverse = 1.0 / (magnitude * stiffness);
-  T scale = limit * stiffness * inverse;
-  Vec3<T> cut_spring = scale * spring - ((1.0 - scale) * damping * magnitude * inverse) * velocity;
+  // gamma / k depends on the parameters alone: a force loop computes it once, and the chain from
+  // the spring to the cut force has one square root and one division.
+  const T scale = limit / magnitude;
+  Vec3<T> cut_spring = scale * spring - ((1.0 - scale) * (damping / stiffness)) * velocity;
   const auto stiff = stiffness > 0.0;
-  if (!all_lanes(stiff)) {
-    // Without a spring (k = 0) the force is the cut dashpot alone and the spring stays at zero.
-    scale = choose(stiff, scale, T(limit / magnitude));
-    cut_spring = choose(stiff, cut_spring, Vec3<T>(Vec3<T>::Zero()));
-  }
+  // Without a spring (k = 0) the force is the cut dashpot alone and the spring stays at zero.
+  if (!all_lanes(stiff)) cut_spring = choose(stiff, cut_spring, Vec3<T>(Vec3<T>::Zero()));
   spring = choose(yields, cut_spring, spring);
   return choose(yields, Vec3<T>(scale * force), force);
 }

@@ -223,5 +223,62 @@ TEST(Pack, TransposeAndHistoryGatherMoveEveryLanesValues) {
   EXPECT_TRUE(ran);
 }
 
+TEST(Pack, ScatterWritesTheLawsFieldsAndNothingElse) {
+  // store_transposed writes three doubles per row with a masked store; scatter_states writes each
+  // history vector so. The linear law's history is the sliding spring and the flags: every other
+  // field, the rolling spring right after the sliding spring first, must keep what it held.
+  double rows[kPackLanes][4];
+  for (int lane = 0; lane < kPackLanes; ++lane)
+    for (int e = 0; e < 4; ++e) rows[lane][e] = -1.0 - lane;
+  const Pack e0 = pack_of([](int lane) { return 10.0 * lane + 0.5; });
+  const Pack e1 = pack_of([](int lane) { return 10.0 * lane + 1.5; });
+  const Pack e2 = pack_of([](int lane) { return 10.0 * lane + 2.5; });
+  store_transposed(e0, e1, e2, {rows[0], rows[1], rows[2], rows[3]});
+  for (int lane = 0; lane < kPackLanes; ++lane) {
+    for (int e = 0; e < 3; ++e) EXPECT_EQ(rows[lane][e], 10.0 * lane + e + 0.5) << lane << " " << e;
+    EXPECT_EQ(rows[lane][3], -1.0 - lane) << lane;
+  }
+  bool ran = false;
+  with_compiled_law(linear_law(), [&](const auto& law) {
+    using Law = std::decay_t<decltype(law)>;
+    if constexpr (!HistoryFields<Law>::plastic && !HistoryFields<Law>::rolling) {
+      ran = true;
+      std::array<ContactState<double>, kPackLanes> records;
+      std::array<ContactState<double>*, kPackLanes> to;
+      ContactState<Pack> pack;
+      for (int lane = 0; lane < kPackLanes; ++lane) {
+        ContactState<double>& r = records[lane];
+        const double base = 100.0 * (lane + 1);
+        r.plastic_overlap = base + 1;
+        r.max_overlap = base + 2;
+        r.rolling_spring = V(base + 6, base + 7, base + 8);
+        r.torsion_spring = V(base + 9, base + 10, base + 11);
+        r.tangential_force = V(base + 12, base + 13, base + 14);
+        r.reversal_force = V(base + 15, base + 16, base + 17);
+        to[lane] = &r;
+      }
+      pack.sliding_spring = Vec3<Pack>(e0, e1, e2);
+      pack.sliding_yielded = mask_of([](int lane) { return lane % 2 == 1; });
+      pack.in_contact = mask_of([](int lane) { return lane != 2; });
+      scatter_states<Law>(pack, to);
+      for (int lane = 0; lane < kPackLanes; ++lane) {
+        const ContactState<double>& r = records[lane];
+        const double base = 100.0 * (lane + 1);
+        EXPECT_EQ(r.sliding_spring, V(10.0 * lane + 0.5, 10.0 * lane + 1.5, 10.0 * lane + 2.5));
+        EXPECT_EQ(r.sliding_yielded, lane % 2 == 1);
+        EXPECT_EQ(r.in_contact, lane != 2);
+        EXPECT_EQ(r.plastic_overlap, base + 1);
+        EXPECT_EQ(r.max_overlap, base + 2);
+        EXPECT_EQ(r.rolling_spring, V(base + 6, base + 7, base + 8));
+        EXPECT_EQ(r.torsion_spring, V(base + 9, base + 10, base + 11));
+        EXPECT_EQ(r.tangential_force, V(base + 12, base + 13, base + 14));
+        EXPECT_EQ(r.reversal_force, V(base + 15, base + 16, base + 17));
+        EXPECT_TRUE(r.virgin_tangential_loading);
+      }
+    }
+  });
+  EXPECT_TRUE(ran);
+}
+
 }  // namespace
 }  // namespace contactcal

@@ -170,6 +170,30 @@ CONTACTCAL_INLINE std::array<Pack, 4> transposed(const double* const (&row)[kPac
 #endif
 }
 
+// The inverse of `transposed` for three packs: row[l][e] = pack e's lane l for e = 0, 1, 2, and
+// row[l][3] untouched. The same eight shuffles (a 4x4 transpose is its own inverse) and four
+// masked stores, where lane by lane it takes twelve extracts and twelve scalar stores.
+CONTACTCAL_INLINE void store_transposed(const Pack& e0, const Pack& e1, const Pack& e2,
+                                        double* const (&row)[kPackLanes]) {
+  static_assert(kPackLanes == 4, "a 4x4 transpose");
+#if defined(__AVX__)
+  const __m256d e3 = _mm256_setzero_pd();
+  const __m256d low01 = _mm256_unpacklo_pd(e0.v, e1.v), high01 = _mm256_unpackhi_pd(e0.v, e1.v);
+  const __m256d low23 = _mm256_unpacklo_pd(e2.v, e3), high23 = _mm256_unpackhi_pd(e2.v, e3);
+  const __m256i first_three = _mm256_setr_epi64x(-1, -1, -1, 0);
+  _mm256_maskstore_pd(row[0], first_three, _mm256_permute2f128_pd(low01, low23, 0x20));
+  _mm256_maskstore_pd(row[1], first_three, _mm256_permute2f128_pd(high01, high23, 0x20));
+  _mm256_maskstore_pd(row[2], first_three, _mm256_permute2f128_pd(low01, low23, 0x31));
+  _mm256_maskstore_pd(row[3], first_three, _mm256_permute2f128_pd(high01, high23, 0x31));
+#else
+  for (int lane = 0; lane < kPackLanes; ++lane) {
+    row[lane][0] = e0.lane(lane);
+    row[lane][1] = e1.lane(lane);
+    row[lane][2] = e2.lane(lane);
+  }
+#endif
+}
+
 // Parameters are broadcast: every lane holds the same value.
 inline double parameter_value(const Pack& x) { return x.lane(0); }
 

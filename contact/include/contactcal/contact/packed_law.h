@@ -55,6 +55,11 @@ CONTACTCAL_INLINE Vec3<Pack> vector_pack_at(F&& x_of) {
   const std::array<Pack, 4> e = transposed({x_of(0), x_of(1), x_of(2), x_of(3)});
   return Vec3<Pack>(e[0], e[1], e[2]);
 }
+// The inverse of vector_pack_at: lane's vector written to the three doubles at x_of(lane).
+template <class F>
+CONTACTCAL_INLINE void store_vector_pack_at(const Vec3<Pack>& v, F&& x_of) {
+  store_transposed(v.x(), v.y(), v.z(), {x_of(0), x_of(1), x_of(2), x_of(3)});
+}
 CONTACTCAL_INLINE Vec3<double> lane_of(const Vec3<Pack>& v, int lane) {
   return Vec3<double>(v.x().lane(lane), v.y().lane(lane), v.z().lane(lane));
 }
@@ -115,21 +120,27 @@ CONTACTCAL_INLINE ContactState<Pack> gather_states(const States& states) {
   s.in_contact = mask_of([&](int lane) { return states[lane]->in_contact; });
   return s;
 }
+// Each vector by one transpose and masked stores (store_vector_pack_at); a pack may repeat a
+// contact in several lanes (a padded last pack), which then get the same values.
 template <class Law, class States>
 CONTACTCAL_INLINE void scatter_states(const ContactState<Pack>& s, const States& states) {
   using Fields = HistoryFields<Law>;
+  const auto store_vector = [&](const Vec3<Pack>& v, Vec3<double> ContactState<double>::*field) {
+    store_vector_pack_at(v, [&](int lane) { return ((*states[lane]).*field).data(); });
+  };
+  store_vector(s.sliding_spring, &ContactState<double>::sliding_spring);
+  if constexpr (Fields::rolling) store_vector(s.rolling_spring, &ContactState<double>::rolling_spring);
+  if constexpr (Fields::torsion) store_vector(s.torsion_spring, &ContactState<double>::torsion_spring);
+  if constexpr (Fields::tangential_force) {
+    store_vector(s.tangential_force, &ContactState<double>::tangential_force);
+    store_vector(s.reversal_force, &ContactState<double>::reversal_force);
+  }
   for (int lane = 0; lane < kPackLanes; ++lane) {
     ContactState<double>& one = *states[lane];
     if constexpr (Fields::plastic) one.plastic_overlap = s.plastic_overlap.lane(lane);
     if constexpr (Fields::largest_overlap) one.max_overlap = s.max_overlap.lane(lane);
-    one.sliding_spring = lane_of(s.sliding_spring, lane);
-    if constexpr (Fields::rolling) one.rolling_spring = lane_of(s.rolling_spring, lane);
-    if constexpr (Fields::torsion) one.torsion_spring = lane_of(s.torsion_spring, lane);
-    if constexpr (Fields::tangential_force) {
-      one.tangential_force = lane_of(s.tangential_force, lane);
-      one.reversal_force = lane_of(s.reversal_force, lane);
+    if constexpr (Fields::tangential_force)
       one.virgin_tangential_loading = s.virgin_tangential_loading.lane(lane);
-    }
     one.sliding_yielded = s.sliding_yielded.lane(lane);
     one.in_contact = s.in_contact.lane(lane);
   }

@@ -223,8 +223,8 @@ TEST(Bed, DepositSettlesWithSmallOverlaps) {
   for (std::size_t k = 0; k < pairs.size(); ++k) {
     for (std::uint32_t side : {0u, 1u})
       ASSERT_EQ(pairs.entries[pairs.slot[2 * k + side]], 2 * k + side) << "pair " << k;
-    ASSERT_EQ(pairs.engaged[k] != 0, pairs.state[k].in_contact) << "pair " << k;
-    if (pairs.state[k].in_contact) continue;
+    ASSERT_EQ(pairs.engaged[k] != 0, pairs.state.sliding[k].in_contact) << "pair " << k;
+    if (pairs.state.sliding[k].in_contact) continue;
     ++out_of_contact;
     ASSERT_EQ(pairs.virial[k], 0.0) << "pair " << k;
   }

@@ -523,7 +523,7 @@ void Bed::rebuild_pairs() {
       const std::uint32_t old = old_order[b];
       next.i[a] = pairs_.i[old];
       next.j[a] = pairs_.j[old];
-      next.state[a++] = pairs_.state[old];
+      next.state.copy(a++, pairs_.state, old);
       ++b;
     } else if (key_new < key_old) {
       ++a;
@@ -535,7 +535,7 @@ void Bed::rebuild_pairs() {
   for (std::size_t k = 0; k < count; ++k)
     next.offset[k] = periodic_offset(P.position[next.i[k]], P.position[next.j[k]]);
   next.engaged.resize(count);
-  for (std::size_t k = 0; k < count; ++k) next.engaged[k] = next.state[k].in_contact;
+  for (std::size_t k = 0; k < count; ++k) next.engaged[k] = next.state.sliding[k].in_contact;
   next.load.assign(2 * count, PairList::Load{Vec3<double>::Zero(), Vec3<double>::Zero()});
   next.virial.assign(count, 0.0);
   // Per-particle entries in pair order, for the deterministic gather.
@@ -693,7 +693,7 @@ bool Bed::compute_forces(double history_dt, bool pairs_up_to_date, bool hot_pack
       const std::uint32_t* const first = pairs_.i.data();
       const std::uint32_t* const second = pairs_.j.data();
       const Vec3<double>* const offset = pairs_.offset.data();
-      ContactState<double>* const states = pairs_.state.data();
+      PairHistory& history = pairs_.state;
       const std::uint32_t* const slot = pairs_.slot.data();
       double* const virial = pairs_.virial.data();
       const double range = pair_range, dt = history_dt, kelvin = temperature;
@@ -790,11 +790,15 @@ bool Bed::compute_forces(double history_dt, bool pairs_up_to_date, bool hot_pack
             const auto kinematics = packed.kinematics(g, i.predicted_velocity, i.predicted_spin,
                                                       j.predicted_velocity, j.predicted_spin);
             const auto moved = packed.kinematics(g, i.velocity, i.spin, j.velocity, j.spin);
-            std::array<ContactState<double>*, kPackLanes> lane_states;
-            for (int lane = 0; lane < kPackLanes; ++lane) lane_states[lane] = &states[pair[lane]];
-            ContactState<Pack> state = gather_states<Law>(lane_states);
+            std::array<PairHistory::Sliding*, kPackLanes> lane_sliding;
+            std::array<PairHistory::Rest*, kPackLanes> lane_rest;
+            for (int lane = 0; lane < kPackLanes; ++lane) {
+              lane_sliding[lane] = &history.sliding[pair[lane]];
+              lane_rest[lane] = &history.rest[pair[lane]];
+            }
+            ContactState<Pack> state = gather_states<Law>(lane_sliding, lane_rest);
             const auto f = packed(g, kinematics, state, dt, kelvin, &moved);
-            scatter_states<Law>(state, lane_states);
+            scatter_states<Law>(state, lane_sliding, lane_rest);
             // virial_of on the pack: per lane the operations of one pair at a time.
             const Pack pair_virial = virial_of(f.force_on_i, i.position, image);
             const int lanes = std::min(kPackLanes, count - start);
@@ -816,7 +820,7 @@ bool Bed::compute_forces(double history_dt, bool pairs_up_to_date, bool hot_pack
         const HotBody& b = hot[j];
         const Vec3<double> image = b.position + offset[k];
         if (passed_over(k, a, b, image)) continue;
-        ContactState<double>& state = states[k];
+        ContactState<double> state = history.get(k);
         const auto g = sphere_sphere_geometry(a.position, a.radius, a.mass, image, b.radius, b.mass);
         // Dashpots see the predicted end-of-step velocities, springs the half-step ones (as the
         // two-body integrator).
@@ -824,6 +828,7 @@ bool Bed::compute_forces(double history_dt, bool pairs_up_to_date, bool hot_pack
                                                          b.predicted_velocity, b.predicted_spin);
         const auto moved = pair_evaluate.kinematics(g, a.velocity, a.spin, b.velocity, b.spin);
         const auto f = pair_evaluate(g, kinematics, state, dt, kelvin, &moved);
+        history.set(k, state);
         add_pair(k, f.force_on_i, f.torque_on_i, f.torque_on_j);
         engaged[k] = state.in_contact;
         virial[k] = state.in_contact ? virial_of(f.force_on_i, a.position, image) : 0.0;
@@ -1069,8 +1074,9 @@ Bed::NeckStatistics Bed::neck_statistics() const {
     sum_squares += neck * neck;
     ++out.contacts;
     if (plastic) {
-      plastic_sum += pairs_.state[k].plastic_overlap / plastic->delta_max;
-      if (pairs_.state[k].plastic_overlap >= plastic->delta_max * (1.0 - 1e-9)) ++capped;
+      const double plastic_overlap = pairs_.state.rest[k].plastic_overlap;
+      plastic_sum += plastic_overlap / plastic->delta_max;
+      if (plastic_overlap >= plastic->delta_max * (1.0 - 1e-9)) ++capped;
     }
   }
   if (reference_count > 0) out.mean_of_reference = reference_sum / static_cast<double>(reference_count);
@@ -1156,7 +1162,10 @@ void Bed::save_state(std::vector<char>& out) const {
   put_vector(out, pairs_.i);
   put_vector(out, pairs_.j);
   put_vector(out, pairs_.offset);
-  put_vector(out, pairs_.state);
+  // The histories as whole ContactStates, as before they were split (the file format is kept).
+  std::vector<ContactState<double>> histories(pairs_.state.size());
+  for (std::size_t k = 0; k < histories.size(); ++k) histories[k] = pairs_.state.get(k);
+  put_vector(out, histories);
   // The particles' totals above hold the pair forces of the last evaluation; of them per pair
   // only what lateral_stress() reads.
   put_vector(out, pairs_.virial);
@@ -1198,7 +1207,12 @@ void Bed::load_state(binary_io::Reader& in) {
   get_vector(in, pairs_.i);
   get_vector(in, pairs_.j);
   get_vector(in, pairs_.offset);
-  get_vector(in, pairs_.state);
+  {
+    std::vector<ContactState<double>> histories;
+    get_vector(in, histories);
+    pairs_.state.resize(histories.size());
+    for (std::size_t k = 0; k < histories.size(); ++k) pairs_.state.set(k, histories[k]);
+  }
   get_vector(in, pairs_.virial);
   get_vector(in, pairs_.first_entry);
   get_vector(in, pairs_.entries);
@@ -1227,7 +1241,7 @@ void Bed::load_state(binary_io::Reader& in) {
   pairs_.engaged.resize(pairs_.size());
   pairs_.load.assign(2 * pairs_.size(), PairList::Load{Vec3<double>::Zero(), Vec3<double>::Zero()});
   for (std::size_t k = 0; k < pairs_.size(); ++k) {
-    pairs_.engaged[k] = pairs_.state[k].in_contact;
+    pairs_.engaged[k] = pairs_.state.sliding[k].in_contact;
     if (!pairs_.engaged[k]) pairs_.virial[k] = 0.0;  // as the force loop leaves it
   }
   forces_ready_ = flags & 4u;

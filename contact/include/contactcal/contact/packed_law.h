@@ -13,6 +13,7 @@
 #pragma once
 
 #include <array>
+#include <type_traits>
 
 #include "contactcal/contact/contact_model.h"
 #include "contactcal/contact/pack.h"
@@ -88,62 +89,79 @@ static_assert(sizeof(ContactState<double>) == 18 * sizeof(double),
               "ContactState<double>: 2 doubles, 5 vectors, the flags; gather_states reads past "
               "each vector into the next field");
 
-// The histories of kPackLanes contacts, states[lane], as one pack history, and back: the fields
-// `Law` uses (HistoryFields); the pack holds the initial values of the others.
-template <class Law, class States>
-CONTACTCAL_INLINE ContactState<Pack> gather_states(const States& states) {
+// The histories of kPackLanes contacts as one pack history, and back: the fields `Law` uses
+// (HistoryFields); the pack holds the initial values of the others. A history may be split in
+// two records (the bed keeps the sliding spring and the flags apart from the rest): sliding[lane]
+// points to the one with sliding_spring, sliding_yielded, in_contact and
+// virgin_tangential_loading, rest[lane] to the one with plastic_overlap, max_overlap,
+// rolling_spring, torsion_spring, tangential_force and reversal_force, in the order of
+// ContactState. Each vector read is followed by at least one readable double in its record, and
+// max_overlap by two (transposed reads rows of four). One ContactState serves as both.
+template <class Law, class SlidingRows, class RestRows>
+CONTACTCAL_INLINE ContactState<Pack> gather_states(const SlidingRows& sliding,
+                                                   const RestRows& rest) {
   using Fields = HistoryFields<Law>;
   ContactState<Pack> s;
   if constexpr (Fields::plastic || Fields::largest_overlap) {
-    // plastic_overlap, max_overlap and the sliding spring's x and y
+    // plastic_overlap, max_overlap and the two doubles after them
     const std::array<Pack, 4> head =
-        transposed({&states[0]->plastic_overlap, &states[1]->plastic_overlap,
-                    &states[2]->plastic_overlap, &states[3]->plastic_overlap});
+        transposed({&rest[0]->plastic_overlap, &rest[1]->plastic_overlap,
+                    &rest[2]->plastic_overlap, &rest[3]->plastic_overlap});
     if constexpr (Fields::plastic) s.plastic_overlap = head[0];
     if constexpr (Fields::largest_overlap) s.max_overlap = head[1];
   }
-  const auto vector_of = [&](Vec3<double> ContactState<double>::*field) {
-    return vector_pack_at([&](int lane) { return ((*states[lane]).*field).data(); });
+  const auto vector_of = [](const auto& rows, auto field) {
+    return vector_pack_at([&](int lane) { return ((*rows[lane]).*field).data(); });
   };
-  s.sliding_spring = vector_of(&ContactState<double>::sliding_spring);
-  if constexpr (Fields::rolling)
-    s.rolling_spring = vector_of(&ContactState<double>::rolling_spring);
-  if constexpr (Fields::torsion)
-    s.torsion_spring = vector_of(&ContactState<double>::torsion_spring);
+  s.sliding_spring = vector_of(sliding, &std::remove_cvref_t<decltype(*sliding[0])>::sliding_spring);
+  using Rest = std::remove_cvref_t<decltype(*rest[0])>;
+  if constexpr (Fields::rolling) s.rolling_spring = vector_of(rest, &Rest::rolling_spring);
+  if constexpr (Fields::torsion) s.torsion_spring = vector_of(rest, &Rest::torsion_spring);
   if constexpr (Fields::tangential_force) {
-    s.tangential_force = vector_of(&ContactState<double>::tangential_force);
-    s.reversal_force = vector_of(&ContactState<double>::reversal_force);
+    s.tangential_force = vector_of(rest, &Rest::tangential_force);
+    s.reversal_force = vector_of(rest, &Rest::reversal_force);
     s.virgin_tangential_loading =
-        mask_of([&](int lane) { return states[lane]->virgin_tangential_loading; });
+        mask_of([&](int lane) { return sliding[lane]->virgin_tangential_loading; });
   }
-  s.sliding_yielded = mask_of([&](int lane) { return states[lane]->sliding_yielded; });
-  s.in_contact = mask_of([&](int lane) { return states[lane]->in_contact; });
+  s.sliding_yielded = mask_of([&](int lane) { return sliding[lane]->sliding_yielded; });
+  s.in_contact = mask_of([&](int lane) { return sliding[lane]->in_contact; });
   return s;
 }
+template <class Law, class States>
+CONTACTCAL_INLINE ContactState<Pack> gather_states(const States& states) {
+  return gather_states<Law>(states, states);
+}
+
 // Each vector by one transpose and masked stores (store_vector_pack_at); a pack may repeat a
 // contact in several lanes (a padded last pack), which then get the same values.
-template <class Law, class States>
-CONTACTCAL_INLINE void scatter_states(const ContactState<Pack>& s, const States& states) {
+template <class Law, class SlidingRows, class RestRows>
+CONTACTCAL_INLINE void scatter_states(const ContactState<Pack>& s, const SlidingRows& sliding,
+                                      const RestRows& rest) {
   using Fields = HistoryFields<Law>;
-  const auto store_vector = [&](const Vec3<Pack>& v, Vec3<double> ContactState<double>::*field) {
-    store_vector_pack_at(v, [&](int lane) { return ((*states[lane]).*field).data(); });
+  const auto store_vector = [](const Vec3<Pack>& v, const auto& rows, auto field) {
+    store_vector_pack_at(v, [&](int lane) { return ((*rows[lane]).*field).data(); });
   };
-  store_vector(s.sliding_spring, &ContactState<double>::sliding_spring);
-  if constexpr (Fields::rolling) store_vector(s.rolling_spring, &ContactState<double>::rolling_spring);
-  if constexpr (Fields::torsion) store_vector(s.torsion_spring, &ContactState<double>::torsion_spring);
+  using Sliding = std::remove_cvref_t<decltype(*sliding[0])>;
+  using Rest = std::remove_cvref_t<decltype(*rest[0])>;
+  store_vector(s.sliding_spring, sliding, &Sliding::sliding_spring);
+  if constexpr (Fields::rolling) store_vector(s.rolling_spring, rest, &Rest::rolling_spring);
+  if constexpr (Fields::torsion) store_vector(s.torsion_spring, rest, &Rest::torsion_spring);
   if constexpr (Fields::tangential_force) {
-    store_vector(s.tangential_force, &ContactState<double>::tangential_force);
-    store_vector(s.reversal_force, &ContactState<double>::reversal_force);
+    store_vector(s.tangential_force, rest, &Rest::tangential_force);
+    store_vector(s.reversal_force, rest, &Rest::reversal_force);
   }
   for (int lane = 0; lane < kPackLanes; ++lane) {
-    ContactState<double>& one = *states[lane];
-    if constexpr (Fields::plastic) one.plastic_overlap = s.plastic_overlap.lane(lane);
-    if constexpr (Fields::largest_overlap) one.max_overlap = s.max_overlap.lane(lane);
+    if constexpr (Fields::plastic) rest[lane]->plastic_overlap = s.plastic_overlap.lane(lane);
+    if constexpr (Fields::largest_overlap) rest[lane]->max_overlap = s.max_overlap.lane(lane);
     if constexpr (Fields::tangential_force)
-      one.virgin_tangential_loading = s.virgin_tangential_loading.lane(lane);
-    one.sliding_yielded = s.sliding_yielded.lane(lane);
-    one.in_contact = s.in_contact.lane(lane);
+      sliding[lane]->virgin_tangential_loading = s.virgin_tangential_loading.lane(lane);
+    sliding[lane]->sliding_yielded = s.sliding_yielded.lane(lane);
+    sliding[lane]->in_contact = s.in_contact.lane(lane);
   }
+}
+template <class Law, class States>
+CONTACTCAL_INLINE void scatter_states(const ContactState<Pack>& s, const States& states) {
+  scatter_states<Law>(s, states, states);
 }
 
 }  // namespace contactcal

@@ -171,12 +171,73 @@ struct Particles {
   void add(const Vec3<double>& centre, double r, double m);
 };
 
+// The pairs' contact histories in two arrays: the part every law reads and writes (the sliding
+// spring and the flags, 32 bytes) apart from the rest (112 bytes), so that the linear law's pair
+// loop streams 32 of the ContactState's 144 bytes per pair where the bed is larger than the
+// caches. The packed pair loop gathers from both (gather_states, packed_law.h); the
+// one-contact loop, the rebuild, the statistics and the restart file see whole ContactStates.
+struct PairHistory {
+  struct Sliding {
+    Vec3<double> sliding_spring = Vec3<double>::Zero();
+    bool virgin_tangential_loading = true;
+    bool sliding_yielded = false;
+    bool in_contact = false;
+  };
+  // In ContactState's order: gather_states reads two doubles past max_overlap and one past each
+  // vector (the Mindlin-Deresiewicz forces, the last, are never gathered: no packed form).
+  struct Rest {
+    double plastic_overlap = 0.0;
+    double max_overlap = 0.0;
+    Vec3<double> rolling_spring = Vec3<double>::Zero();
+    Vec3<double> torsion_spring = Vec3<double>::Zero();
+    Vec3<double> tangential_force = Vec3<double>::Zero();
+    Vec3<double> reversal_force = Vec3<double>::Zero();
+  };
+  std::vector<Sliding> sliding;
+  std::vector<Rest> rest;
+
+  std::size_t size() const { return sliding.size(); }
+  void resize(std::size_t n) {
+    sliding.resize(n);
+    rest.resize(n);
+  }
+  ContactState<double> get(std::size_t k) const {
+    ContactState<double> s;
+    const Sliding& a = sliding[k];
+    const Rest& b = rest[k];
+    s.plastic_overlap = b.plastic_overlap;
+    s.max_overlap = b.max_overlap;
+    s.sliding_spring = a.sliding_spring;
+    s.rolling_spring = b.rolling_spring;
+    s.torsion_spring = b.torsion_spring;
+    s.tangential_force = b.tangential_force;
+    s.reversal_force = b.reversal_force;
+    s.virgin_tangential_loading = a.virgin_tangential_loading;
+    s.sliding_yielded = a.sliding_yielded;
+    s.in_contact = a.in_contact;
+    return s;
+  }
+  void set(std::size_t k, const ContactState<double>& s) {
+    sliding[k] = {s.sliding_spring, s.virgin_tangential_loading, s.sliding_yielded, s.in_contact};
+    rest[k] = {s.plastic_overlap, s.max_overlap,      s.rolling_spring,
+               s.torsion_spring,  s.tangential_force, s.reversal_force};
+  }
+  // History k of `from` as history k_here of this one.
+  void copy(std::size_t k_here, const PairHistory& from, std::size_t k) {
+    sliding[k_here] = from.sliding[k];
+    rest[k_here] = from.rest[k];
+  }
+};
+static_assert(sizeof(PairHistory::Sliding) == 4 * sizeof(double) &&
+                  sizeof(PairHistory::Rest) == 14 * sizeof(double),
+              "PairHistory: 32 + 112 bytes, no padding inside the records gather_states reads");
+
 // The pair list, in the order of (min(i, j), max(i, j)); j's image is at position[j] + offset.
 // A pair keeps its orientation across rebuilds: its history is written from i's side.
 struct PairList {
   std::vector<std::uint32_t> i, j;
   std::vector<Vec3<double>> offset;
-  std::vector<ContactState<double>> state;
+  PairHistory state;
   // The force loop adds a pair's force and torques to its particles' totals directly, in pair
   // order, where one thread evaluates all of a particle's pairs. A particle whose pairs two
   // threads share gets its sides stored here instead (side 0 on i, side 1 on j; force on j =
@@ -196,7 +257,7 @@ struct PairList {
   // Per pair, f_i . l_ij over x and y of its last evaluation [N m] (l_ij: branch from j's image
   // to i; 0 out of contact), for Bed::lateral_stress.
   std::vector<double> virial;
-  // state[k].in_contact, kept apart (one byte a pair) so that the force loop skips the pairs of
+  // state.sliding[k].in_contact, kept apart (one byte a pair) so that the force loop skips the pairs of
   // the skin that do not touch without reading their history: their forces are zero (an
   // evaluation out of range gives zero), and so is their virial. Derived from the states after a
   // rebuild or a restart.

@@ -168,6 +168,24 @@ TEST(Pack, LinearLawOnFourLanesEqualsItOneContactAtATime) {
   EXPECT_TRUE(ran);
 }
 
+// A history whose every value is distinct across fields and lanes (lane l: 100 (l + 1) + 1 ..
+// + 17), with the flags differing between lanes: a value in the wrong field or lane shows.
+ContactState<double> numbered_history(int lane) {
+  ContactState<double> s;
+  const double base = 100.0 * (lane + 1);
+  s.plastic_overlap = base + 1;
+  s.max_overlap = base + 2;
+  s.sliding_spring = V(base + 3, base + 4, base + 5);
+  s.rolling_spring = V(base + 6, base + 7, base + 8);
+  s.torsion_spring = V(base + 9, base + 10, base + 11);
+  s.tangential_force = V(base + 12, base + 13, base + 14);
+  s.reversal_force = V(base + 15, base + 16, base + 17);
+  s.virgin_tangential_loading = lane != 1;
+  s.sliding_yielded = lane % 2 == 1;
+  s.in_contact = lane != 2;
+  return s;
+}
+
 TEST(Pack, TransposeAndHistoryGatherMoveEveryLanesValues) {
   // transposed and vector_pack_at read four doubles per row (pack.h); gather_states reads each
   // history vector with the field after it. A lane or element mixed up would put another
@@ -189,16 +207,8 @@ TEST(Pack, TransposeAndHistoryGatherMoveEveryLanesValues) {
       std::array<ContactState<double>, kPackLanes> states, back;
       std::array<ContactState<double>*, kPackLanes> from, to;
       for (int lane = 0; lane < kPackLanes; ++lane) {
-        ContactState<double>& s = states[lane];
-        const double base = 100.0 * (lane + 1);
-        s.plastic_overlap = base + 1;
-        s.max_overlap = base + 2;
-        s.sliding_spring = V(base + 3, base + 4, base + 5);
-        s.rolling_spring = V(base + 6, base + 7, base + 8);
-        s.torsion_spring = V(base + 9, base + 10, base + 11);
-        s.sliding_yielded = lane % 2 == 1;
-        s.in_contact = lane != 2;
-        from[lane] = &s;
+        states[lane] = numbered_history(lane);
+        from[lane] = &states[lane];
         to[lane] = &back[lane];
       }
       const ContactState<Pack> pack = gather_states<Law>(from);
@@ -247,33 +257,26 @@ TEST(Pack, ScatterWritesTheLawsFieldsAndNothingElse) {
       std::array<ContactState<double>*, kPackLanes> to;
       ContactState<Pack> pack;
       for (int lane = 0; lane < kPackLanes; ++lane) {
-        ContactState<double>& r = records[lane];
-        const double base = 100.0 * (lane + 1);
-        r.plastic_overlap = base + 1;
-        r.max_overlap = base + 2;
-        r.rolling_spring = V(base + 6, base + 7, base + 8);
-        r.torsion_spring = V(base + 9, base + 10, base + 11);
-        r.tangential_force = V(base + 12, base + 13, base + 14);
-        r.reversal_force = V(base + 15, base + 16, base + 17);
-        to[lane] = &r;
+        records[lane] = numbered_history(lane);
+        to[lane] = &records[lane];
       }
       pack.sliding_spring = Vec3<Pack>(e0, e1, e2);
-      pack.sliding_yielded = mask_of([](int lane) { return lane % 2 == 1; });
-      pack.in_contact = mask_of([](int lane) { return lane != 2; });
+      pack.sliding_yielded = mask_of([](int lane) { return lane % 2 == 0; });
+      pack.in_contact = mask_of([](int lane) { return lane == 2; });
       scatter_states<Law>(pack, to);
       for (int lane = 0; lane < kPackLanes; ++lane) {
         const ContactState<double>& r = records[lane];
-        const double base = 100.0 * (lane + 1);
+        const ContactState<double> before = numbered_history(lane);
         EXPECT_EQ(r.sliding_spring, V(10.0 * lane + 0.5, 10.0 * lane + 1.5, 10.0 * lane + 2.5));
-        EXPECT_EQ(r.sliding_yielded, lane % 2 == 1);
-        EXPECT_EQ(r.in_contact, lane != 2);
-        EXPECT_EQ(r.plastic_overlap, base + 1);
-        EXPECT_EQ(r.max_overlap, base + 2);
-        EXPECT_EQ(r.rolling_spring, V(base + 6, base + 7, base + 8));
-        EXPECT_EQ(r.torsion_spring, V(base + 9, base + 10, base + 11));
-        EXPECT_EQ(r.tangential_force, V(base + 12, base + 13, base + 14));
-        EXPECT_EQ(r.reversal_force, V(base + 15, base + 16, base + 17));
-        EXPECT_TRUE(r.virgin_tangential_loading);
+        EXPECT_EQ(r.sliding_yielded, lane % 2 == 0);
+        EXPECT_EQ(r.in_contact, lane == 2);
+        EXPECT_EQ(r.plastic_overlap, before.plastic_overlap);
+        EXPECT_EQ(r.max_overlap, before.max_overlap);
+        EXPECT_EQ(r.rolling_spring, before.rolling_spring);
+        EXPECT_EQ(r.torsion_spring, before.torsion_spring);
+        EXPECT_EQ(r.tangential_force, before.tangential_force);
+        EXPECT_EQ(r.reversal_force, before.reversal_force);
+        EXPECT_EQ(r.virgin_tangential_loading, before.virgin_tangential_loading);
       }
     }
   });

@@ -699,10 +699,12 @@ bool Bed::compute_forces(double history_dt, bool pairs_up_to_date, bool hot_pack
       const double range = pair_range, dt = history_dt, kelvin = temperature;
       // A pair that is not engaged has zero forces (its last evaluation was out of range, or it
       // is new): it is passed over unless it has come within reach (image: j's periodic image).
-      const auto passed_over = [&](std::size_t k, const HotBody& a, const HotBody& b,
-                                   const Vec3<double>& image) {
+      // An engaged pair (most pairs) is decided by its byte alone: neither j's image nor the
+      // reach is formed (callgrind: 1.5% of the linear law's step).
+      const auto passed_over = [&](std::size_t k, const HotBody& a, const HotBody& b) {
+        if (engaged[k]) return false;
         const double reach = a.radius + b.radius + range;
-        return !engaged[k] && (a.position - image).squaredNorm() >= reach * reach;
+        return (a.position - Vec3<double>(b.position + offset[k])).squaredNorm() >= reach * reach;
       };
       // f_i . l_ij over x and y, for lateral_stress (l_ij = x_i - image of x_j).
       const auto virial_of = [](const auto& force, const auto& centre, const auto& image) {
@@ -763,7 +765,7 @@ bool Bed::compute_forces(double history_dt, bool pairs_up_to_date, bool hot_pack
           for (std::size_t k = block_start; k < block_end; ++k) {
             const HotBody& a = hot[first[k]];
             const HotBody& b = hot[second[k]];
-            if (passed_over(k, a, b, b.position + offset[k])) continue;
+            if (passed_over(k, a, b)) continue;
             active[count] = static_cast<std::uint32_t>(k);
             active_i[count] = &a;
             active_j[count++] = &b;
@@ -819,7 +821,7 @@ bool Bed::compute_forces(double history_dt, bool pairs_up_to_date, bool hot_pack
         const HotBody& a = hot[i];
         const HotBody& b = hot[j];
         const Vec3<double> image = b.position + offset[k];
-        if (passed_over(k, a, b, image)) continue;
+        if (passed_over(k, a, b)) continue;
         ContactState<double> state = history.get(k);
         const auto g = sphere_sphere_geometry(a.position, a.radius, a.mass, image, b.radius, b.mass);
         // Dashpots see the predicted end-of-step velocities, springs the half-step ones (as the

@@ -756,6 +756,11 @@ bool Bed::compute_forces(double history_dt, bool pairs_up_to_date, bool hot_pack
         // are not added. The pairs are added in pair order, as in the one-contact loop.
         const auto packed = packed_law(pair_evaluate);
         constexpr std::size_t kBlock = 256;
+        // Where the bodies' records outgrow a core's L2 (1 to 2 MB on current x86 cores; the
+        // 2178 bed's are 0.3 MB), the block's engaged pairs prefetch them. bed_bench --only
+        // linear:64:1, five alternating rounds on a noisy VM: 1.13x the rate without (per-round
+        // ratios 0.95..1.18); on the 2178 bed they were 2% more instructions for nothing.
+        const bool prefetch_bodies = n * sizeof(HotBody) > (std::size_t{1} << 20);
         for (std::size_t block_start = begin; block_start < end; block_start += kBlock) {
           // The block's engaged pairs and their bodies, padded to whole packs.
           std::array<std::uint32_t, kBlock + kPackLanes> active;
@@ -766,6 +771,15 @@ bool Bed::compute_forces(double history_dt, bool pairs_up_to_date, bool hot_pack
             const HotBody& a = hot[first[k]];
             const HotBody& b = hot[second[k]];
             if (passed_over(k, a, b)) continue;
+            if (prefetch_bodies) {
+              // The records the pack will read, requested now: this loop then has a block's
+              // misses in flight at once, as it had when it read j's position for every pair.
+              const char* const record = reinterpret_cast<const char*>(&b);
+              __builtin_prefetch(record);
+              __builtin_prefetch(record + 64);
+              __builtin_prefetch(record + sizeof(HotBody) - 1);
+              __builtin_prefetch(&offset[k]);
+            }
             active[count] = static_cast<std::uint32_t>(k);
             active_i[count] = &a;
             active_j[count++] = &b;

@@ -52,6 +52,9 @@ TEST_P(RailAngles, LateralForceMatchesTheEnergyBalance) {
 }
 
 INSTANTIATE_TEST_SUITE_P(ChapterAngles, RailAngles, ::testing::Values(25.0, 45.0, 60.0));
+// Where the quasi-static solve had stalled near 1e-8 of the forces on the bundled glass-on-Si set
+// (its difference step far longer than the Newton step it was to serve; integrator.h).
+INSTANTIATE_TEST_SUITE_P(ShallowAndSteepAngles, RailAngles, ::testing::Values(10.0, 80.0));
 
 TEST(Rail, TorsionShareGrowsWithTheAngleAndVanishesOnAFlat) {
   const double flat = run_rail(0.0).result("mean_torsion_share").value;

@@ -13,6 +13,7 @@
 // load-controlled along its normal (a servo body of given mass pushed by a prescribed load).
 #pragma once
 
+#include <algorithm>
 #include <cmath>
 #include <functional>
 #include <string>
@@ -457,6 +458,7 @@ int TwoBodySystem<T>::quasi_static_step() {
   Eigen::MatrixXd stiffness(n, n);
   // Set once a step lowers the residual by less than a thousandth of itself (see below).
   bool stalled = false;
+  double previous_stiffness = 0.0;  // the largest diagonal stiffness of the last iteration [N/m]
   for (; !converged(r); ++iteration) {
     if (iteration == 300)
       throw Error("no quasi-static equilibrium at t = " + detail::format_number(time_) +
@@ -467,13 +469,23 @@ int TwoBodySystem<T>::quasi_static_step() {
                   "and that every free particle touches something");
     // One-sided differences towards the force on each unknown, the side the body will move to
     // (at a contact's opening kink the other side has the adhesive tail's negative stiffness).
+    // Once the residual asks for a move far below the difference step, the step shrinks with it
+    // (to a hundredth of the move, down to 1e-14 of the particle size): a yield kink inside a
+    // difference step much longer than the Newton step gave a slope the step did not see (the
+    // rail at 80 degrees stalled at 1e-8 of the forces).
+    const double step_h =
+        iteration == 0 || !(previous_stiffness > 0.0)
+            ? h
+            : std::clamp(1e-2 * r.lpNorm<Eigen::Infinity>() / previous_stiffness,
+                         1e-14 * length_scale, h);
     for (int j = 0; j < n; ++j) {
       Eigen::VectorXd trial = u;
-      const double signed_h = r[j] < 0.0 ? -h : h;
+      const double signed_h = r[j] < 0.0 ? -step_h : step_h;
       trial[j] += signed_h;
       stiffness.col(j) = (r - residual(trial)) / signed_h;
     }
     const double largest_stiffness = stiffness.diagonal().cwiseAbs().maxCoeff();
+    previous_stiffness = largest_stiffness;
     sigma = std::max(sigma, 1e-9 * largest_stiffness);
     // Trust-region control of sigma: a step is taken when the residual falls by at least a tenth
     // of what the linear model predicts (a yield kink inside the step breaks the model: the step

@@ -52,8 +52,9 @@ TEST_P(RailAngles, LateralForceMatchesTheEnergyBalance) {
 }
 
 INSTANTIATE_TEST_SUITE_P(ChapterAngles, RailAngles, ::testing::Values(25.0, 45.0, 60.0));
-// Where the quasi-static solve had stalled near 1e-8 of the forces on the bundled glass-on-Si set
-// (its difference step far longer than the Newton step it was to serve; integrator.h).
+// Where the quasi-static solve had stalled near 1e-8 of the forces, its difference step far longer
+// than the Newton step it was to serve (integrator.h): found on the bundled glass-on-Si set; with
+// this test's contacts both angles threw on that solver too.
 INSTANTIATE_TEST_SUITE_P(ShallowAndSteepAngles, RailAngles, ::testing::Values(10.0, 80.0));
 
 TEST(Rail, TorsionShareGrowsWithTheAngleAndVanishesOnAFlat) {

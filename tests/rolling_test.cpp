@@ -82,7 +82,9 @@ TEST(Rolling, QuasiStaticSolveFindsTheStickWindowBetweenTwoSlidingStates) {
   // (quasi-static, no dashpots), that is the round-off of the increments: at 5 cm/s (and at
   // 3 cm/s after a change of round-off in the yield law) the solve had swung for 300 iterations
   // between the particle rolled back, the top contact sliding one way, and rolled on, sliding the
-  // other, and failed. Each speed now gives Eq. 14's mu_ro f_n (lambda = r) within 1%, rolling.
+  // other, and failed. Each speed now gives Eq. 14's mu_ro f_n (lambda = r) within 1%, rolling:
+  // the same law as the 2% test above, with no adhesion the only departure is the lever's
+  // shortening by the overlap (delta / r, about 0.3% at 1 mN).
   ParameterSet contact = rolling_contact(testing::silicon_100(), LengthScale::radius);
   contact.contact.adhesion = NoAdhesion<double>{};
   RollingConfig config = testing::with_defaults<RollingConfig>();

@@ -231,6 +231,10 @@ struct PairHistory {
 static_assert(sizeof(PairHistory::Sliding) == 4 * sizeof(double) &&
                   sizeof(PairHistory::Rest) == 14 * sizeof(double),
               "PairHistory: 32 + 112 bytes, no padding inside the records gather_states reads");
+// get and set copy ContactState field by field: a field added there must be added here too.
+static_assert(sizeof(PairHistory::Sliding) + sizeof(PairHistory::Rest) ==
+                  sizeof(ContactState<double>),
+              "ContactState has a field PairHistory does not keep (get, set)");
 
 // The pair list, in the order of (min(i, j), max(i, j)); j's image is at position[j] + offset.
 // A pair keeps its orientation across rebuilds: its history is written from i's side.

@@ -5,6 +5,7 @@
 #include <cmath>
 #include <numbers>
 
+#include "contactcal/data/parameter_file.h"
 #include "test_helpers.h"
 
 namespace contactcal {
@@ -56,6 +57,44 @@ INSTANTIATE_TEST_SUITE_P(ChapterAngles, RailAngles, ::testing::Values(25.0, 45.0
 // than the Newton step it was to serve (integrator.h): found on the bundled glass-on-Si set; with
 // this test's contacts both angles threw on that solver too.
 INSTANTIATE_TEST_SUITE_P(ShallowAndSteepAngles, RailAngles, ::testing::Values(10.0, 80.0));
+
+// The bundled glass-on-Si set (data/sets/params/glass_sphere_on_si_rolling.json, the indenter of
+// the same file, as `calibrate simulate rail --params` has it) on steep rails under fast
+// indenters. There one iteration of the quasi-static solve found no step that lowered the
+// residual, its sigma grew by 4^60 to 1e40 and beyond, and every later iteration took a null step
+// until the solve threw at 1.05..2.2x its tolerance (45 of 240 swept cases, docs/performance.md).
+// Each case here threw on that solver. The lateral force: the energy balance above, within 2%.
+struct SteepRail {
+  double degrees, speed;
+  bool adhesion;
+};
+class BundledSteepRail : public ::testing::TestWithParam<SteepRail> {};
+
+TEST_P(BundledSteepRail, ConvergesToTheEnergyBalance) {
+  const SteepRail& c = GetParam();
+  std::vector<std::string> overrides;
+  if (!c.adhesion) overrides.push_back("adhesion.model=none");
+  const ParameterSet set = read_parameter_file(
+      CONTACTCAL_SOURCE_DIR "/data/sets/params/glass_sphere_on_si_rolling.json", overrides);
+  RailConfig config = testing::with_defaults<RailConfig>();
+  config.rail_angle = c.degrees * std::numbers::pi / 180.0;
+  config.speed = c.speed;
+  const Curve curve = simulate_rail(set, set, config);
+  // The file's rolling and torsion mu (lambda = r) and pull-off force.
+  const double pull_off = c.adhesion ? kPullOff : 0.0, alpha = config.rail_angle;
+  const double top = curve.result("indenter_normal_load").value + pull_off;
+  const double rail = curve.result("rail_normal_load").value + pull_off;
+  const double rolling = (kMuRolling * top + 2.0 * std::cos(alpha) * kMuRolling * rail) /
+                         (1.0 + std::cos(alpha));
+  const double torsion = 2.0 * std::sin(alpha) * kMuTorsion * rail / (1.0 + std::cos(alpha));
+  EXPECT_NEAR(curve.result("mean_lateral_force").value / (rolling + torsion), 1.0, 0.02);
+}
+
+INSTANTIATE_TEST_SUITE_P(
+    FastIndenters, BundledSteepRail,
+    ::testing::Values(SteepRail{80.0, 1e-4, true}, SteepRail{80.0, 0.1, true},
+                      SteepRail{85.0, 1e-2, false}, SteepRail{85.0, 0.1, false},
+                      SteepRail{88.0, 1e-5, true}, SteepRail{88.0, 3e-2, false}));
 
 TEST(Rail, TorsionShareGrowsWithTheAngleAndVanishesOnAFlat) {
   const double flat = run_rail(0.0).result("mean_torsion_share").value;

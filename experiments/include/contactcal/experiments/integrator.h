@@ -491,6 +491,7 @@ int TwoBodySystem<T>::quasi_static_step() {
     // of what the linear model predicts (a yield kink inside the step breaks the model: the step
     // shrinks until it stays on one side of it).
     const double residual_before = r.norm();
+    bool stepped = false;
     for (int attempt = 0; attempt < 60; ++attempt) {
       Eigen::MatrixXd system_matrix = stiffness;
       system_matrix.diagonal().array() += sigma;
@@ -511,9 +512,18 @@ int TwoBodySystem<T>::quasi_static_step() {
         if (actual >= 0.75 * predicted) sigma *= 0.2;
         u += delta;
         r = trial_residual;
+        stepped = true;
         break;
       }
       sigma = std::max(4.0 * sigma, 1e-3 * largest_stiffness);
+    }
+    // No step of the 60 lowered the residual: sigma grew by 4^60 (to 1e40 and on to infinity on
+    // the rail at 80 degrees), and every later iteration would take a null step. The next
+    // iteration starts again from Newton's end, with its new stiffness (the difference step
+    // follows the residual) and the bisection for the stick window (it counts as stalled).
+    if (!stepped) {
+      sigma = 1e-9 * largest_stiffness;
+      stalled = true;
     }
     r = residual(u);
     if (r.norm() > (1.0 - 1e-3) * residual_before) stalled = true;

@@ -161,7 +161,7 @@ TEST(Cli, ProtocolSettingsTakeUnitsAndBadOnesExitTwoNamingThem) {
   EXPECT_EQ(run.output,
             "calibrate: error: protocol.time_step = 10 s is above the stability bound 5.55 s of the "
             "explicit sinter update (1/20 of the time to the plateau, tau delta_*/r_bar, at the hold "
-            "temperature)\n");
+            "temperature); set protocol.time_step to at most 5.55 s\n");
 }
 
 TEST(Cli, RunWritesEveryResultFileAndReplacesThePreviousResultsOnlyAtTheEnd) {

@@ -68,7 +68,8 @@ Curve simulate_sinter(const ParameterSet& parameters, const SinterConfig& config
     throw InputError("protocol.time_step = " + detail::format_number(config.time_step) +
                      " s is above the stability bound " + detail::format_number(plateau_time / 20.0) +
                      " s of the explicit sinter update (1/20 of the time to the plateau, tau "
-                     "delta_*/r_bar, at the hold temperature)");
+                     "delta_*/r_bar, at the hold temperature); set protocol.time_step to at most " +
+                     detail::format_number(plateau_time / 20.0) + " s");
 
   TwoBodySystem<double> system;
   // Touching at zero overlap; adhesion pulls the contact to its equilibrium overlap.

@@ -109,6 +109,32 @@ TEST(Bed, PeriodicBoxConservesMomentum) {
   }
 }
 
+TEST(Bed, FreeFallFollowsTheClosedFormWhereverTheStepIsRead) {
+  // One particle, no walls, gravity only: velocity Verlet is exact for a constant force, so
+  // v_z = -g t and z = z0 - g t^2 / 2 after every step, to round-off (1e-12 relative: 250 steps'
+  // rounding of a few ulps each). A step leaves its closing half kick to the next step's drift
+  // (Bed::close_step); reading the particles closes it. Read after every 7th step, the steps
+  // between are closed by the drift: a velocity left half a kick (g dt / 2) short, or kicked
+  // twice, would miss by 1/(2 s) of g t at step s, far beyond the tolerance.
+  Bed bed(bed_contact(), small_bed(200));
+  const double z0 = 50e-6, g = 9.81;
+  bed.add_particle(Vec3<double>(30e-6, 30e-6, z0), 1.5e-6);
+  bed.set_walls(false);
+  StagePhysics physics;
+  physics.gravity = g;
+  bed.set_physics(physics);
+  const double mass = bed.particles().mass[0];
+  for (int s = 1; s <= 250; ++s) {
+    bed.step();
+    if (s % 7 != 0) continue;
+    const double t = bed.time();
+    EXPECT_NEAR(bed.particles().velocity[0].z(), -g * t, 1e-12 * g * t) << "step " << s;
+    EXPECT_NEAR(bed.particles().position[0].z(), z0 - 0.5 * g * t * t, 1e-12 * z0) << "step " << s;
+    EXPECT_NEAR(bed.kinetic_energy(), 0.5 * mass * g * g * t * t, 1e-11 * 0.5 * mass * g * g * t * t)
+        << "step " << s;
+  }
+}
+
 TEST(Bed, OneAndTwoThreadsGiveTheSameBed) {
   // Pair forces are computed independently and gathered per particle in pair order, so the
   // thread count cannot change a single bit (in packs too: a pair's lane does not depend on the

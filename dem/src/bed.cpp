@@ -42,6 +42,52 @@ std::size_t share_of(int thread, int threads, std::size_t count) {
   return count * static_cast<std::size_t>(thread) / static_cast<std::size_t>(threads);
 }
 
+// The end of an open step (Bed::close_step) for one particle, as the drift and close_step do it:
+// the sides stored for it summed onto its totals in entry order (which is pair order) where its
+// pairs lay in two threads' shares, then velocity Verlet's closing half kick.
+struct OpenStep {
+  const PairList::Span* span;
+  const std::uint32_t* first_entry;
+  const std::uint32_t* entries;
+  const PairList::Load* loads;
+  const std::uint8_t* engaged;
+  const std::size_t* bounds;  // the shares' boundaries, shares + 1 of them
+  int shares;
+  double half_kick;  // [s] 0: the sums only
+};
+
+// Adds to `force` and `torque` the sides stored for particle p, if its pairs lay in two shares.
+// A stored side counts if its pair is engaged: it was evaluated in that step (a pair out of
+// contact contributes zero anyway). Returns whether it added any.
+CONTACTCAL_INLINE bool add_stored_sides(const OpenStep& o, std::size_t p, Vec3<double>& force,
+                                        Vec3<double>& torque) {
+  bool shared = false;
+  for (int t = 1; t < o.shares; ++t)
+    shared = shared || (o.span[p].first < o.bounds[t] && o.bounds[t] <= o.span[p].last);
+  if (!shared) return false;
+  for (std::uint32_t e = o.first_entry[p]; e < o.first_entry[p + 1]; ++e) {
+    if (!o.engaged[o.entries[e] / 2]) continue;
+    force += o.loads[e].force;
+    torque += o.loads[e].torque;
+  }
+  return true;
+}
+
+// v += h F / m and omega += h M / I with p's totals; whether the velocity is finite.
+CONTACTCAL_INLINE bool closing_kick(const OpenStep& o, std::size_t p, const Vec3<double>& force,
+                                    const Vec3<double>& torque, const double* inverse_mass,
+                                    const double* inverse_inertia, Vec3<double>* velocity,
+                                    Vec3<double>* spin) {
+  velocity[p] += (o.half_kick * inverse_mass[p]) * force;
+  spin[p] += (o.half_kick * inverse_inertia[p]) * torque;
+  return std::isfinite(velocity[p].squaredNorm());
+}
+
+std::string unstable_message(double time) {
+  return "bed became unstable at t = " + std::to_string(time) +
+         " s: a particle has a non-finite velocity; raise steps_per_collision";
+}
+
 // The base wall: the plane z = 0 with outward normal +z.
 ContactGeometry<double> base_wall_geometry(const Vec3<double>& centre, double radius, double mass) {
   return sphere_wall_geometry(centre, radius, mass, Vec3<double>::Zero().eval(),
@@ -218,6 +264,7 @@ void Bed::set_lateral_relaxation(double seconds) {
 }
 
 void Bed::set_physics(const StagePhysics& physics) {
+  close_step();
   physics_ = physics;
   pair_law_ = pair_model_;
   wall_law_ = wall_model_;
@@ -252,6 +299,7 @@ bool Bed::pair_loop_takes_packs() const {
 }
 
 void Bed::add_particle(const Vec3<double>& centre, double radius) {
+  close_step();
   const double m = config_.mass_scale * parameters_.particle.density * sphere_volume(radius);
   particles_.add(centre, radius, m);
   wall_states_.emplace_back();
@@ -264,12 +312,14 @@ void Bed::add_particle(const Vec3<double>& centre, double radius) {
 }
 
 void Bed::set_motion(std::size_t p, const Vec3<double>& velocity, const Vec3<double>& spin) {
+  close_step();
   particles_.velocity.at(p) = velocity;
   particles_.spin.at(p) = spin;
   forces_ready_ = false;  // dashpots depend on the velocities
 }
 
 void Bed::insert_random() {
+  close_step();
   const std::size_t n = config_.particle_count();
   std::mt19937_64 rng(static_cast<std::uint64_t>(config_.seed));
   std::uniform_real_distribution<double> unit(0.0, 1.0);
@@ -329,6 +379,7 @@ void Bed::insert_random() {
 }
 
 void Bed::set_indenter(double radius, const Vec3<double>& centre) {
+  close_step();
   indenter_ = true;
   indenter_radius_ = radius;
   indenter_centre_ = centre;
@@ -624,7 +675,7 @@ BodyLoads Bed::body_loads_for(double history_dt) {
           .indenter_velocity = indenter_velocity_};
 }
 
-bool Bed::compute_forces(double history_dt, bool pairs_up_to_date, bool hot_packed,
+void Bed::compute_forces(double history_dt, bool pairs_up_to_date, bool hot_packed,
                          bool totals_started, double half_kick) {
   if (!pairs_up_to_date) {
     rebuild_pairs();
@@ -635,7 +686,7 @@ bool Bed::compute_forces(double history_dt, bool pairs_up_to_date, bool hot_pack
   const double temperature = physics_.temperature;
   const double pair_range = pair_law_.interaction_range();
   const std::size_t pair_count = pairs_.size();
-  bool finite = true;
+  int region_threads = 1;
   if (pair_share_rebuild_ != rebuilds_ || pair_share_.empty() || pair_share_.back() != pair_count ||
       pair_share_.size() != static_cast<std::size_t>(threads_) + 1)
     balance_pair_shares();
@@ -649,6 +700,7 @@ bool Bed::compute_forces(double history_dt, bool pairs_up_to_date, bool hot_pack
   {
     const double region_start = omp_get_wtime();
     const int thread = omp_get_thread_num(), threads = omp_get_num_threads();
+    if (thread == 0) region_threads = threads;
     // The pair loop's shares: balanced (balance_pair_shares), or equal if the run-time gave
     // another number of threads. Where a share holds all of a particle's pairs, its thread adds
     // their forces to the particle's totals directly; where two shares hold some, both store
@@ -850,50 +902,42 @@ bool Bed::compute_forces(double history_dt, bool pairs_up_to_date, bool hot_pack
         virial[k] = state.in_contact ? virial_of(f.force_on_i, a.position, image) : 0.0;
       }
       if (balanced) pair_busy_[static_cast<std::size_t>(thread)] = omp_get_wtime() - region_start;
-#pragma omp barrier
     });
-
-    // The sides stored for the particles whose pairs two threads share, summed in entry order, which is pair order; then velocity Verlet's closing half kick
-    // (step()) in the same pass. A stored side counts if its pair is engaged: it was evaluated in
-    // this step (a pair out of contact contributes zero anyway).
-    const PairList::Span* const span = pairs_.span.data();
-    const PairList::Load* const loads = pairs_.load.data();
-    const std::uint8_t* const engaged = pairs_.engaged.data();
-    Vec3<double>* const total_force = P.force.data();
-    Vec3<double>* const total_torque = P.torque.data();
-    const auto shared = [&](std::size_t p) {
-      for (int t = 1; t < threads; ++t)
-        if (span[p].first < boundary(t) && boundary(t) <= span[p].last) return true;
-      return false;
-    };
-    const std::uint32_t* const first_entry = pairs_.first_entry.data();
-    const std::uint32_t* const entries = pairs_.entries.data();
-    const double* const inverse_mass = P.inverse_mass.data();
-    const double* const inverse_inertia = P.inverse_inertia.data();
-    Vec3<double>* const velocity = P.velocity.data();
-    Vec3<double>* const spin = P.spin.data();
-#pragma omp for schedule(static) reduction(&& : finite)
-    for (std::size_t p = 0; p < n; ++p) {
-      Vec3<double> force = total_force[p], torque = total_torque[p];
-      if (shared(p)) {
-        for (std::uint32_t e = first_entry[p]; e < first_entry[p + 1]; ++e) {
-          if (!engaged[entries[e] / 2]) continue;
-          force += loads[e].force;
-          torque += loads[e].torque;
-        }
-        total_force[p] = force;
-        total_torque[p] = torque;
-      }
-      if (half_kick > 0.0) {
-        velocity[p] += (half_kick * inverse_mass[p]) * force;
-        spin[p] += (half_kick * inverse_inertia[p]) * torque;
-        finite = finite && std::isfinite(velocity[p].squaredNorm());
-      }
-    }
   }
+  // The totals of the particles whose pairs two threads shared are summed, and velocity Verlet's
+  // closing half kick given, by the next step's drift or by close_step (the step is left open).
+  const bool balanced = pair_share.size() == static_cast<std::size_t>(region_threads) + 1;
+  open_pair_bounds_.resize(static_cast<std::size_t>(region_threads) + 1);
+  for (int t = 0; t <= region_threads; ++t)
+    open_pair_bounds_[static_cast<std::size_t>(t)] =
+        balanced ? pair_share[static_cast<std::size_t>(t)] : share_of(t, region_threads, pair_count);
+  step_open_ = true;
+  open_half_kick_ = half_kick;
   forces_ready_ = true;
   adjust_pair_shares();
-  return finite;
+}
+
+void Bed::close_step() const {
+  if (!step_open_) return;
+  step_open_ = false;
+  auto& P = particles_;
+  const OpenStep open{pairs_.span.data(),    pairs_.first_entry.data(),
+                      pairs_.entries.data(), pairs_.load.data(),
+                      pairs_.engaged.data(), open_pair_bounds_.data(),
+                      static_cast<int>(open_pair_bounds_.size()) - 1, open_half_kick_};
+  bool finite = true;
+  for (std::size_t p = 0; p < P.size(); ++p) {
+    Vec3<double> force = P.force[p], torque = P.torque[p];
+    if (add_stored_sides(open, p, force, torque)) {
+      P.force[p] = force;
+      P.torque[p] = torque;
+    }
+    if (open.half_kick > 0.0)
+      finite = closing_kick(open, p, force, torque, P.inverse_mass.data(),
+                            P.inverse_inertia.data(), P.velocity.data(), P.spin.data()) &&
+               finite;
+  }
+  if (!finite) throw Error(unstable_message(time_));
 }
 
 // Velocity Verlet (Allen & Tildesley 1987) with the two-body integrator's treatment of the
@@ -906,14 +950,24 @@ void Bed::step() {
   const bool timing = pair_loop_ == PairLoop::timed && law_has_packed_form_ && !trial.decided;
   const double started = timing ? omp_get_wtime() : 0.0;
   if (!forces_ready_) {
+    close_step();
     P.predicted_velocity = P.velocity;
     P.predicted_spin = P.spin;
     compute_forces(0.0, pairs_valid(), false, false);
   }
   const double half = 0.5 * dt_;
-  // The drift also packs the pair loop's record of each particle, starts its totals with gravity,
-  // drag, the base wall and the indenter at the new position, and finds the largest move since
-  // the pair list was built (one pass over the particles instead of four).
+  // The drift first ends the last step (close_step: the shared particles' sums, the closing half
+  // kick), then gives the opening half kick and moves the particles. It also packs the pair loop's
+  // record of each particle, starts its totals with gravity, drag, the base wall and the indenter
+  // at the new position, and finds the largest move since the pair list was built (one pass over
+  // the particles instead of five).
+  const bool closes = step_open_;
+  step_open_ = false;
+  const OpenStep open{pairs_.span.data(),    pairs_.first_entry.data(),
+                      pairs_.entries.data(), pairs_.load.data(),
+                      pairs_.engaged.data(), open_pair_bounds_.data(),
+                      static_cast<int>(open_pair_bounds_.size()) - 1, open_half_kick_};
+  bool finite = true;
   const bool list_built = built_at_.size() == n;
   const double dt = dt_;
   double largest_move_squared = 0.0;
@@ -922,14 +976,17 @@ void Bed::step() {
   const BodyLoads body_loads = body_loads_for(dt);
   with_loop_law(wall_law_, [&](const auto& wall_evaluate) CONTACTCAL_FLATTEN {
     double move_squared = 0.0;  // a local: OpenMP reduces into it, not through a reference
-#pragma omp parallel num_threads(threads_) reduction(max : move_squared)
+    bool closed_finite = true;
+#pragma omp parallel num_threads(threads_) reduction(max : move_squared) reduction(&& : closed_finite)
     {
       // Each thread's own copies of the loads, pointers and step sizes, as in the pair loop
       // (compute_forces): read through the parallel region's shared variables they were loaded
       // again after every store of a vector (an Eigen packet may alias anything).
       const BodyLoads loads = body_loads;
+      const OpenStep last = open;
       const double half_step = half, step = dt;
-      const bool check_moves = list_built;
+      const bool check_moves = list_built, close_last = closes;
+      const bool sums = close_last && last.shares > 1, kicks = close_last && last.half_kick > 0.0;
       const double* const inverse_mass = P.inverse_mass.data();
       const double* const inverse_inertia = P.inverse_inertia.data();
       const double* const radius = P.radius.data();
@@ -937,6 +994,7 @@ void Bed::step() {
       const Vec3<double>* const force = P.force.data();
       const Vec3<double>* const torque = P.torque.data();
       const Vec3<double>* const built_at = built_at_.data();
+      bool thread_finite = true;
       Vec3<double>* const position = P.position.data();
       Vec3<double>* const velocity = P.velocity.data();
       Vec3<double>* const spin = P.spin.data();
@@ -945,8 +1003,14 @@ void Bed::step() {
       HotBody* const hot = hot_.data();
 #pragma omp for schedule(static)
       for (std::size_t p = 0; p < n; ++p) {
-        const Vec3<double> dv = (half_step * inverse_mass[p]) * force[p];
-        const Vec3<double> dw = (half_step * inverse_inertia[p]) * torque[p];
+        Vec3<double> total_force = force[p], total_torque = torque[p];
+        if (sums) add_stored_sides(last, p, total_force, total_torque);
+        if (kicks)
+          thread_finite = closing_kick(last, p, total_force, total_torque, inverse_mass,
+                                       inverse_inertia, velocity, spin) &&
+                          thread_finite;
+        const Vec3<double> dv = (half_step * inverse_mass[p]) * total_force;
+        const Vec3<double> dw = (half_step * inverse_inertia[p]) * total_torque;
         const Vec3<double> v = velocity[p] + dv, w = spin[p] + dw;
         const Vec3<double> x = position[p] + step * v;
         velocity[p] = v;
@@ -967,18 +1031,18 @@ void Bed::step() {
         start_totals(loads, wall_evaluate, p, hot[p]);
         if (check_moves) move_squared = std::max(move_squared, (x - built_at[p]).squaredNorm());
       }
+      closed_finite = thread_finite;
     }
     largest_move_squared = move_squared;
+    finite = closed_finite;
   });
+  // The last step's closing kick gave a non-finite velocity: reported at that step's end time.
+  if (!finite) throw Error(unstable_message(time_));
   time_ += dt;
   ++steps_;
   // Verlet list: valid while no particle moved more than half the skin (as pairs_valid()).
-  // The forces at the new positions, then the closing half kick v += dt/2 a(t + dt).
-  const bool finite =
-      compute_forces(dt, list_built && largest_move_squared <= 0.25 * skin_ * skin_, true, true, half);
-  if (!finite)
-    throw Error("bed became unstable at t = " + std::to_string(time_) +
-                " s: a particle has a non-finite velocity; raise steps_per_collision");
+  // The forces at the new positions; the closing half kick v += dt/2 a(t + dt) is left open.
+  compute_forces(dt, list_built && largest_move_squared <= 0.25 * skin_ * skin_, true, true, half);
   if (physics_.lateral_relaxation > 0.0) relax_lateral_stress();
   if (timing) {
     // The fastest step of each loop: a step that rebuilt the pair list or was slowed by the
@@ -1032,6 +1096,7 @@ double Bed::lateral_stress() const {
 }
 
 double Bed::kinetic_energy() const {
+  close_step();
   const auto& P = particles_;
   double energy = 0.0;
   for (std::size_t p = 0; p < P.size(); ++p)
@@ -1041,6 +1106,7 @@ double Bed::kinetic_energy() const {
 }
 
 Vec3<double> Bed::momentum() const {
+  close_step();
   Vec3<double> total = Vec3<double>::Zero();
   for (std::size_t p = 0; p < particles_.size(); ++p)
     total += particles_.mass[p] * particles_.velocity[p];
@@ -1160,6 +1226,7 @@ double Bed::first_touch_height(double x, double y, double radius) const {
 using namespace binary_io;
 
 void Bed::save_state(std::vector<char>& out) const {
+  close_step();
   put(out, time_);
   put(out, box_);
   put(out, static_cast<std::uint64_t>(steps_));
@@ -1196,6 +1263,7 @@ void Bed::save_state(std::vector<char>& out) const {
 }
 
 void Bed::load_state(binary_io::Reader& in) {
+  step_open_ = false;  // the file holds a closed step
   get(in, time_);
   get(in, box_);
   if (!(box_ > 0.0) || !std::isfinite(box_)) throw InputError("restart file is inconsistent (box side)");

@@ -360,7 +360,11 @@ class Bed {
   double box_side() const { return box_; }
   double skin() const { return skin_; }  // [m] Verlet skin of the pair list
 
-  const Particles& particles() const { return particles_; }
+  // The particles at the end of the last step (close_step).
+  const Particles& particles() const {
+    close_step();
+    return particles_;
+  }
   const PairList& pairs() const { return pairs_; }
   const ParameterSet& parameters() const { return parameters_; }
   const BedConfig& config() const { return config_; }
@@ -383,11 +387,17 @@ class Bed {
   // Forces at the current positions; rebuilds the pair list unless it is up to date, packs the
   // pair loop's particle records unless the caller did (pack_hot) and starts the particles'
   // totals from gravity, drag and the bodies unless the caller did (totals_started, with the
-  // histories of the bodies advanced by history_dt). With half_kick > 0 [s]
-  // also v += half_kick F / m and omega += half_kick M / I; returns whether every velocity is
-  // finite.
-  bool compute_forces(double history_dt, bool pairs_up_to_date, bool hot_packed,
+  // histories of the bodies advanced by history_dt). Leaves the step open (close_step), with
+  // the closing half kick v += half_kick F / m, omega += half_kick M / I to come if half_kick > 0 [s].
+  void compute_forces(double history_dt, bool pairs_up_to_date, bool hot_packed,
                       bool totals_started, double half_kick = 0.0);
+  // A step ends open (step_open_): velocity Verlet's closing half kick, and the sums of the sides
+  // stored for the particles whose pairs two threads shared, are left to the next step's drift,
+  // which reads the same forces and velocities anyway (one pass over the particles a step instead
+  // of two; the same operations in the same order, so the same bits). Whatever reads or changes
+  // the particles closes the step first; close_step throws as step() would on a non-finite
+  // velocity. Const and on mutable members: closing the step changes nothing one can observe.
+  void close_step() const;
   // Where the totals of each particle start (gravity, drag, base wall, indenter), for a step of
   // history_dt [s].
   BodyLoads body_loads_for(double history_dt);
@@ -421,10 +431,14 @@ class Bed {
   bool pairs_in_packs_ = false;
   bool pair_loop_takes_packs() const;
   bool forces_ready_ = false;
+  mutable bool step_open_ = false;
+  double open_half_kick_ = 0.0;  // [s] the half kick left open (0: only the sums)
+  // The pair loop's share boundaries of the open step (open_pair_bounds_[t] .. [t + 1]).
+  std::vector<std::size_t> open_pair_bounds_;
   int threads_ = 1;
   std::size_t rebuilds_ = 0, steps_ = 0;
 
-  Particles particles_;
+  mutable Particles particles_;  // mutable for close_step
   // A per-step copy of what the pair loop reads of each particle (see pack_hot).
   struct HotBody {
     Vec3<double> position, predicted_velocity, predicted_spin, velocity, spin;

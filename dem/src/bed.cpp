@@ -704,7 +704,7 @@ void Bed::compute_forces(double history_dt, bool pairs_up_to_date, bool hot_pack
     // The pair loop's shares: balanced (balance_pair_shares), or equal if the run-time gave
     // another number of threads. Where a share holds all of a particle's pairs, its thread adds
     // their forces to the particle's totals directly; where two shares hold some, both store
-    // those sides (PairList::load) and the last pass sums them.
+    // those sides (PairList::load) and the next drift sums them (close_step).
     const bool balanced = pair_share.size() == static_cast<std::size_t>(threads) + 1;
     const auto boundary = [&](int t) {
       return balanced ? pair_share[static_cast<std::size_t>(t)] : share_of(t, threads, pair_count);

@@ -32,19 +32,26 @@ Curve run_rail(double degrees) {
   return simulate_rail(rail_contact(testing::silicon_100()), rail_contact({1140e9, 0.07}), config);
 }
 
+// The rolling and torsion shares of the lateral force by the energy balance (reading notes /
+// rail.h): f^l r (1 + cos a) = M^ro_top + sum_k (M^ro_k cos a + M^to_k sin a), M = mu r (f^n +
+// f_a) at yield (Eq. 11b, lambda = r), with the rail contacts' simulated normal loads (the wedge
+// carries part of the load in friction), for rails at `alpha` [rad] and a pull-off `pull_off` [N].
+struct Shares {
+  double rolling, torsion;
+};
+Shares energy_balance(const Curve& c, double alpha, double pull_off) {
+  const double top = c.result("indenter_normal_load").value + pull_off;
+  const double rail = c.result("rail_normal_load").value + pull_off;
+  return {(kMuRolling * top + 2.0 * std::cos(alpha) * kMuRolling * rail) / (1.0 + std::cos(alpha)),
+          2.0 * std::sin(alpha) * kMuTorsion * rail / (1.0 + std::cos(alpha))};
+}
+
 class RailAngles : public ::testing::TestWithParam<double> {};
 
 TEST_P(RailAngles, LateralForceMatchesTheEnergyBalance) {
-  // Reading notes / rail.h: f^l r (1 + cos a) = M^ro_top + sum_k (M^ro_k cos a + M^to_k sin a),
-  // M = mu r (f^n + f_a) at yield (Eq. 11b, lambda = r), with the rail contacts' simulated normal
-  // loads (the wedge carries part of the load in friction). Issue: within 2%.
-  const double alpha = GetParam() * std::numbers::pi / 180.0;
+  // The energy balance above. Issue: within 2%.
   const Curve c = run_rail(GetParam());
-  const double top = c.result("indenter_normal_load").value + kPullOff;
-  const double rail = c.result("rail_normal_load").value + kPullOff;
-  const double rolling = (kMuRolling * top + 2.0 * std::cos(alpha) * kMuRolling * rail) /
-                         (1.0 + std::cos(alpha));
-  const double torsion = 2.0 * std::sin(alpha) * kMuTorsion * rail / (1.0 + std::cos(alpha));
+  const auto [rolling, torsion] = energy_balance(c, GetParam() * std::numbers::pi / 180.0, kPullOff);
   EXPECT_NEAR(c.result("mean_lateral_force").value / (rolling + torsion), 1.0, 0.02);
   EXPECT_NEAR(c.result("mean_rolling_share").value / rolling, 1.0, 0.02);
   EXPECT_NEAR(c.result("mean_torsion_share").value / torsion, 1.0, 0.02);
@@ -80,13 +87,9 @@ TEST_P(BundledSteepRail, ConvergesToTheEnergyBalance) {
   config.rail_angle = c.degrees * std::numbers::pi / 180.0;
   config.speed = c.speed;
   const Curve curve = simulate_rail(set, set, config);
-  // The file's rolling and torsion mu (lambda = r) and pull-off force.
-  const double pull_off = c.adhesion ? kPullOff : 0.0, alpha = config.rail_angle;
-  const double top = curve.result("indenter_normal_load").value + pull_off;
-  const double rail = curve.result("rail_normal_load").value + pull_off;
-  const double rolling = (kMuRolling * top + 2.0 * std::cos(alpha) * kMuRolling * rail) /
-                         (1.0 + std::cos(alpha));
-  const double torsion = 2.0 * std::sin(alpha) * kMuTorsion * rail / (1.0 + std::cos(alpha));
+  // The file's rolling and torsion mu (lambda = r) and pull-off force are this test's.
+  const auto [rolling, torsion] =
+      energy_balance(curve, config.rail_angle, c.adhesion ? kPullOff : 0.0);
   EXPECT_NEAR(curve.result("mean_lateral_force").value / (rolling + torsion), 1.0, 0.02);
 }
 

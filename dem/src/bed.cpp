@@ -83,6 +83,13 @@ CONTACTCAL_INLINE bool closing_kick(const OpenStep& o, std::size_t p, const Vec3
   return std::isfinite(velocity[p].squaredNorm());
 }
 
+// The open step of `pairs` whose shares had the boundaries `bounds`.
+OpenStep open_step(const PairList& pairs, const std::vector<std::size_t>& bounds, double half_kick) {
+  return {pairs.span.data(),    pairs.first_entry.data(), pairs.entries.data(),
+          pairs.load.data(),    pairs.engaged.data(),     bounds.data(),
+          static_cast<int>(bounds.size()) - 1, half_kick};
+}
+
 std::string unstable_message(double time) {
   return "bed became unstable at t = " + std::to_string(time) +
          " s: a particle has a non-finite velocity; raise steps_per_collision";
@@ -921,10 +928,7 @@ void Bed::close_step() const {
   if (!step_open_) return;
   step_open_ = false;
   auto& P = particles_;
-  const OpenStep open{pairs_.span.data(),    pairs_.first_entry.data(),
-                      pairs_.entries.data(), pairs_.load.data(),
-                      pairs_.engaged.data(), open_pair_bounds_.data(),
-                      static_cast<int>(open_pair_bounds_.size()) - 1, open_half_kick_};
+  const OpenStep open = open_step(pairs_, open_pair_bounds_, open_half_kick_);
   bool finite = true;
   for (std::size_t p = 0; p < P.size(); ++p) {
     Vec3<double> force = P.force[p], torque = P.torque[p];
@@ -956,17 +960,14 @@ void Bed::step() {
     compute_forces(0.0, pairs_valid(), false, false);
   }
   const double half = 0.5 * dt_;
-  // The drift first ends the last step (close_step: the shared particles' sums, the closing half
-  // kick), then gives the opening half kick and moves the particles. It also packs the pair loop's
+  // The drift first ends the last step as close_step would (the shared particles' sums, the
+  // closing half kick), then gives the opening half kick and moves the particles. It also packs the pair loop's
   // record of each particle, starts its totals with gravity, drag, the base wall and the indenter
   // at the new position, and finds the largest move since the pair list was built (one pass over
   // the particles instead of five).
   const bool closes = step_open_;
   step_open_ = false;
-  const OpenStep open{pairs_.span.data(),    pairs_.first_entry.data(),
-                      pairs_.entries.data(), pairs_.load.data(),
-                      pairs_.engaged.data(), open_pair_bounds_.data(),
-                      static_cast<int>(open_pair_bounds_.size()) - 1, open_half_kick_};
+  const OpenStep open = open_step(pairs_, open_pair_bounds_, open_half_kick_);
   bool finite = true;
   const bool list_built = built_at_.size() == n;
   const double dt = dt_;

@@ -135,6 +135,31 @@ TEST(Bed, FreeFallFollowsTheClosedFormWhereverTheStepIsRead) {
   }
 }
 
+TEST(Bed, ReadingTheParticlesBetweenStepsChangesNoBit) {
+  // A step is left open (Bed::close_step: the closing half kick, and on two threads the sums of
+  // the shared particles' stored sides). Closing it early, by reading the particles after every
+  // step, must give the bits of closing it in the next drift, across pair-list rebuilds, on one
+  // thread and on two.
+  for (const int threads : {1, 2}) {
+    Bed read = periodic_gas(300, threads, kWithTorques), unread = periodic_gas(300, threads, kWithTorques);
+    double energy = 0.0;
+    for (int s = 0; s < 1500; ++s) {
+      read.step();
+      energy += read.kinetic_energy() + read.particles().predicted_velocity[0].x();
+      unread.step();
+    }
+    EXPECT_GT(unread.rebuilds(), 2u) << "no pair-list rebuild crossed: the test would prove little";
+    EXPECT_TRUE(std::isfinite(energy));
+    const Particles &a = read.particles(), &b = unread.particles();
+    for (std::size_t p = 0; p < a.size(); ++p) {
+      ASSERT_EQ(a.position[p], b.position[p]) << "particle " << p << ", " << threads << " threads";
+      ASSERT_EQ(a.velocity[p], b.velocity[p]) << "particle " << p << ", " << threads << " threads";
+      ASSERT_EQ(a.spin[p], b.spin[p]) << "particle " << p << ", " << threads << " threads";
+      ASSERT_EQ(a.predicted_velocity[p], b.predicted_velocity[p]) << "particle " << p;
+    }
+  }
+}
+
 TEST(Bed, OneAndTwoThreadsGiveTheSameBed) {
   // Pair forces are computed independently and gathered per particle in pair order, so the
   // thread count cannot change a single bit (in packs too: a pair's lane does not depend on the

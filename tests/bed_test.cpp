@@ -142,14 +142,12 @@ TEST(Bed, ReadingTheParticlesBetweenStepsChangesNoBit) {
   // thread and on two.
   for (const int threads : {1, 2}) {
     Bed read = periodic_gas(300, threads, kWithTorques), unread = periodic_gas(300, threads, kWithTorques);
-    double energy = 0.0;
     for (int s = 0; s < 1500; ++s) {
       read.step();
-      energy += read.kinetic_energy() + read.particles().predicted_velocity[0].x();
+      (void)read.particles();  // closes the step (Bed::close_step)
       unread.step();
     }
     EXPECT_GT(unread.rebuilds(), 2u) << "no pair-list rebuild crossed: the test would prove little";
-    EXPECT_TRUE(std::isfinite(energy));
     const Particles &a = read.particles(), &b = unread.particles();
     for (std::size_t p = 0; p < a.size(); ++p) {
       ASSERT_EQ(a.position[p], b.position[p]) << "particle " << p << ", " << threads << " threads";

@@ -91,7 +91,7 @@ OpenStep open_step(const PairList& pairs, const std::vector<std::size_t>& bounds
 }
 
 std::string unstable_message(double time) {
-  return "bed became unstable at t = " + std::to_string(time) +
+  return "bed became unstable at t = " + detail::format_number(time) +
          " s: a particle has a non-finite velocity; raise steps_per_collision";
 }
 

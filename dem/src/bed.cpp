@@ -1002,6 +1002,12 @@ void Bed::step() {
       Vec3<double>* const predicted_velocity = P.predicted_velocity.data();
       Vec3<double>* const predicted_spin = P.predicted_spin.data();
       HotBody* const hot = hot_.data();
+      // Where the wall's histories outgrow a core's L2, as for the pair loop's bodies.
+      // bed_bench --only linear:64:1, three alternating rounds: 1.10x (115 -> 104 ns a
+      // particle-step); the distance (8 to 64 particles) made no difference.
+      const bool prefetch_wall_states =
+          loads.base_wall && n * sizeof(ContactState<double>) > (std::size_t{1} << 20);
+      constexpr std::size_t kWallPrefetchAhead = 16;
 #pragma omp for schedule(static)
       for (std::size_t p = 0; p < n; ++p) {
         Vec3<double> total_force = force[p], total_torque = torque[p];
@@ -1028,6 +1034,17 @@ void Bed::step() {
                   .spin = w,
                   .radius = radius[p],
                   .mass = mass[p]};
+        // The base wall's histories are read only for the bottom layer's particles, a few lines
+        // in each column of cells: too sparse for the hardware's prefetcher to find, so each was
+        // a miss to memory on large beds (perf: half the drift's samples on the 139392 bed).
+        if (prefetch_wall_states && p + kWallPrefetchAhead < n &&
+            loads.wall_engaged[p + kWallPrefetchAhead]) {
+          const char* const record =
+              reinterpret_cast<const char*>(&loads.wall_states[p + kWallPrefetchAhead]);
+          __builtin_prefetch(record);
+          __builtin_prefetch(record + 64);
+          __builtin_prefetch(record + sizeof(ContactState<double>) - 1);
+        }
         // After the old force was read: the totals of the new step begin here.
         start_totals(loads, wall_evaluate, p, hot[p]);
         if (check_moves) move_squared = std::max(move_squared, (x - built_at[p]).squaredNorm());

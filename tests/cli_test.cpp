@@ -283,9 +283,11 @@ TEST(Cli, BedStopsOnSigtermWithARestartFileAndContinuesFromIt) {
   EXPECT_EQ(bad.code, 2) << bad.output;
   EXPECT_NE(bad.output.find("unknown stage 'bake'"), std::string::npos) << bad.output;
   // SIGTERM half a second in: exit 128 + 15, the outputs so far and a restart file are written.
+  // The run must outlast the half second: with a 4 s deposit it took 0.55 s on session 19's VM
+  // and once ended before the signal (exit 0); a 16 s deposit takes about 2.2 s.
   const std::string command = "sh -c '" + std::string(CONTACTCAL_CALIBRATE) +
                               " bed --particles 100 --stage deposit --set bed.threads=1 "
-                              "--set bed.settle_speed=1e-15 --set bed.deposit_time_limit=4s -o " + out +
+                              "--set bed.settle_speed=1e-15 --set bed.deposit_time_limit=16s -o " + out +
                               " >/dev/null 2>&1 & pid=$!; sleep 0.5; kill -TERM $pid; wait $pid; "
                               "echo $?'";
   EXPECT_EQ(printed_exit_code(command), 143);

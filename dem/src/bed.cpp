@@ -2,12 +2,16 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdint>
 #include <cstring>
 #include <numbers>
 #include <random>
 #include <string>
 
 #include <omp.h>
+#if defined(__SSE2__)
+#include <immintrin.h>
+#endif
 
 #include "contactcal/contact/error.h"
 #if defined(CONTACTCAL_PACKED_PAIR_LOOP)
@@ -88,6 +92,37 @@ OpenStep open_step(const PairList& pairs, const std::vector<std::size_t>& bounds
   return {pairs.span.data(),    pairs.first_entry.data(), pairs.entries.data(),
           pairs.load.data(),    pairs.engaged.data(),     bounds.data(),
           static_cast<int>(bounds.size()) - 1, half_kick};
+}
+
+// Writes `from` to `to` with non-temporal stores, which do not first read the lines they fill:
+// for records the caches cannot hold until they are read again, that read is memory traffic for
+// nothing (x86 SSE2; an ordinary copy elsewhere). An _mm_sfence must follow before another thread
+// reads them (stream_fence).
+template <class Record>
+CONTACTCAL_INLINE void stream_record(Record* to, const Record& from) {
+#if defined(__SSE2__)
+  static_assert(sizeof(Record) % sizeof(double) == 0);
+  constexpr std::size_t kDoubles = sizeof(Record) / sizeof(double);
+  const double* const source = reinterpret_cast<const double*>(&from);
+  double* const target = reinterpret_cast<double*>(to);
+  const auto one = [&](std::size_t d) {
+    long long bits;
+    std::memcpy(&bits, source + d, sizeof bits);
+    _mm_stream_si64(reinterpret_cast<long long*>(target + d), bits);
+  };
+  std::size_t d = 0;
+  if (reinterpret_cast<std::uintptr_t>(target) % 16 != 0) one(d++);
+  for (; d + 2 <= kDoubles; d += 2) _mm_stream_pd(target + d, _mm_loadu_pd(source + d));
+  if (d < kDoubles) one(d);
+#else
+  *to = from;
+#endif
+}
+
+CONTACTCAL_INLINE void stream_fence() {
+#if defined(__SSE2__)
+  _mm_sfence();
+#endif
 }
 
 std::string unstable_message(double time) {
@@ -461,6 +496,7 @@ bool Bed::pairs_valid() const {
 }
 
 void Bed::rebuild_pairs() {
+  predictions_to_arrays();  // the renumbered records are packed from the arrays
   auto& P = particles_;
   const std::size_t n = P.size();
   double z_low = kInfinity, z_high = -kInfinity, r_max = 0.0;
@@ -924,7 +960,18 @@ void Bed::compute_forces(double history_dt, bool pairs_up_to_date, bool hot_pack
   adjust_pair_shares();
 }
 
+void Bed::predictions_to_arrays() const {
+  if (!predictions_only_in_hot_) return;
+  predictions_only_in_hot_ = false;
+  auto& P = particles_;
+  for (std::size_t p = 0; p < P.size(); ++p) {
+    P.predicted_velocity[p] = hot_[p].predicted_velocity;
+    P.predicted_spin[p] = hot_[p].predicted_spin;
+  }
+}
+
 void Bed::close_step() const {
+  predictions_to_arrays();
   if (!step_open_) return;
   step_open_ = false;
   auto& P = particles_;
@@ -999,16 +1046,18 @@ void Bed::step() {
       Vec3<double>* const position = P.position.data();
       Vec3<double>* const velocity = P.velocity.data();
       Vec3<double>* const spin = P.spin.data();
-      Vec3<double>* const predicted_velocity = P.predicted_velocity.data();
-      Vec3<double>* const predicted_spin = P.predicted_spin.data();
       HotBody* const hot = hot_.data();
+      // Where the records outgrow a core's L2, the pair loop reads them back from memory anyway:
+      // written past the caches (stream_record). bed_bench --only linear:64:1, four alternating
+      // rounds: 1.06x, and 1.10x together with the predictions left out of the arrays (below).
+      const bool stream_records = n * sizeof(HotBody) > (std::size_t{1} << 20);
       // Where the wall's histories outgrow a core's L2, as for the pair loop's bodies.
       // bed_bench --only linear:64:1, three alternating rounds: 1.10x (115 -> 104 ns a
       // particle-step); the distance (8 to 64 particles) made no difference.
       const bool prefetch_wall_states =
           loads.base_wall && n * sizeof(ContactState<double>) > (std::size_t{1} << 20);
       constexpr std::size_t kWallPrefetchAhead = 16;
-#pragma omp for schedule(static)
+#pragma omp for schedule(static) nowait
       for (std::size_t p = 0; p < n; ++p) {
         Vec3<double> total_force = force[p], total_torque = torque[p];
         if (sums) add_stored_sides(last, p, total_force, total_torque);
@@ -1023,17 +1072,29 @@ void Bed::step() {
         velocity[p] = v;
         spin[p] = w;
         position[p] = x;
-        predicted_velocity[p] = v + dv;
-        predicted_spin[p] = w + dw;
         // pack_hot, from the values at hand: calling it reloads the arrays (callgrind: the drift
         // then takes 240 M instructions instead of 156 M, bed_bench --only linear:1:1 --quick).
-        hot[p] = {.position = x,
-                  .predicted_velocity = v + dv,
-                  .predicted_spin = w + dw,
-                  .velocity = v,
-                  .spin = w,
-                  .radius = radius[p],
-                  .mass = mass[p]};
+        // The predictions go to the record only (predictions_to_arrays).
+        const auto record = [&] {
+          return HotBody{.position = x,
+                         .predicted_velocity = v + dv,
+                         .predicted_spin = w + dw,
+                         .velocity = v,
+                         .spin = w,
+                         .radius = radius[p],
+                         .mass = mass[p]};
+        };
+        const HotBody* body = &hot[p];
+        HotBody streamed;
+        if (stream_records) {
+          // start_totals then reads the local copy: a load from a line just streamed waits for
+          // the line to reach memory.
+          streamed = record();
+          stream_record(&hot[p], streamed);
+          body = &streamed;
+        } else {
+          hot[p] = record();
+        }
         // The base wall's histories are read only for the bottom layer's particles, a few lines
         // in each column of cells: too sparse for the hardware's prefetcher to find, so each was
         // a miss to memory on large beds (perf: half the drift's samples on the 139392 bed).
@@ -1046,14 +1107,18 @@ void Bed::step() {
           __builtin_prefetch(record + sizeof(ContactState<double>) - 1);
         }
         // After the old force was read: the totals of the new step begin here.
-        start_totals(loads, wall_evaluate, p, hot[p]);
+        start_totals(loads, wall_evaluate, p, *body);
         if (check_moves) move_squared = std::max(move_squared, (x - built_at[p]).squaredNorm());
       }
+      // The streamed records reach memory before the other thread's pair loop reads them (the
+      // loop has no barrier of its own: the region's ends it).
+      if (stream_records) stream_fence();
       closed_finite = thread_finite;
     }
     largest_move_squared = move_squared;
     finite = closed_finite;
   });
+  predictions_only_in_hot_ = true;
   // The last step's closing kick gave a non-finite velocity: reported at that step's end time.
   if (!finite) throw Error(unstable_message(time_));
   time_ += dt;
@@ -1282,6 +1347,7 @@ void Bed::save_state(std::vector<char>& out) const {
 
 void Bed::load_state(binary_io::Reader& in) {
   step_open_ = false;  // the file holds a closed step
+  predictions_only_in_hot_ = false;
   get(in, time_);
   get(in, box_);
   if (!(box_ > 0.0) || !std::isfinite(box_)) throw InputError("restart file is inconsistent (box side)");

@@ -65,5 +65,7 @@ contactcal_test(fit_test)
 contactcal_test(export_test COST 40)
 contactcal_test(campaign_test)
 contactcal_test(bed_test COST 70)
+# stream_record.h, the drift's non-temporal stores, is private to dem/.
+target_include_directories(bed_test PRIVATE ${CMAKE_SOURCE_DIR}/dem/src)
 contactcal_test(error_catalogue_test)
 add_dependencies(error_catalogue_test calibrate)

@@ -2,6 +2,7 @@
 
 #include <atomic>
 #include <chrono>
+#include <cstring>
 #include <cmath>
 #include <filesystem>
 #include <fstream>
@@ -15,6 +16,7 @@
 #include "contactcal/data/parameter_file.h"
 #include "contactcal/dem/stages.h"
 #include "contactcal/experiments/sinter.h"
+#include "stream_record.h"
 #include "test_helpers.h"
 
 namespace contactcal::dem {
@@ -173,6 +175,55 @@ TEST(Bed, OneAndTwoThreadsGiveTheSameBed) {
       ASSERT_EQ(one.particles().position[p], two.particles().position[p]) << "particle " << p;
       ASSERT_EQ(one.particles().spin[p], two.particles().spin[p]) << "particle " << p;
     }
+  }
+}
+
+TEST(Bed, StreamRecordWritesTheRecordsBytesAndNoOthers) {
+  // A record of 17 doubles (the pair loop's) and one of 3, at a 16-byte aligned place and at one
+  // 8 bytes off (every other record of 136 bytes): the same bytes as a copy, the guards around
+  // untouched.
+  const auto check = [](auto record, std::size_t offset) {
+    using Record = decltype(record);
+    double* const values = reinterpret_cast<double*>(&record);
+    for (std::size_t d = 0; d < sizeof(Record) / sizeof(double); ++d)
+      values[d] = 1.5 + static_cast<double>(d);
+    alignas(64) unsigned char buffer[sizeof(Record) + 64];
+    std::memset(buffer, 0xab, sizeof buffer);
+    stream_record(reinterpret_cast<Record*>(buffer + offset), record);
+    stream_fence();
+    EXPECT_EQ(std::memcmp(buffer + offset, &record, sizeof(Record)), 0)
+        << sizeof(Record) << " bytes at offset " << offset;
+    for (std::size_t b = 0; b < sizeof buffer; ++b) {
+      if (b < offset || b >= offset + sizeof(Record)) {
+        ASSERT_EQ(buffer[b], 0xab) << "byte " << b << " of a guard written, offset " << offset;
+      }
+    }
+  };
+  struct Seventeen { double d[17]; };
+  struct Three { double d[3]; };
+  for (std::size_t offset : {0, 8, 16, 24}) {
+    check(Seventeen{}, offset);
+    check(Three{}, offset);
+  }
+}
+
+TEST(Bed, RecordsStreamedPastTheCachesGiveTheSameBedOnOneAndTwoThreads) {
+  // Above 1 MB of pair-loop records (7711 particles) the drift writes them with non-temporal
+  // stores (stream_record), which the other thread's pair loop reads after the fence and the
+  // region's barrier: the two threads' bed must still be the one thread's to the bit, across
+  // rebuilds. (Without the fence it passed too: the barrier's locked instructions order the
+  // stores on x86 as well.)
+  constexpr std::size_t kParticles = 8000;
+  Bed one = periodic_gas(kParticles, 1), two = periodic_gas(kParticles, 2);
+  for (int s = 0; s < 300; ++s) {
+    one.step();
+    two.step();
+  }
+  ASSERT_EQ(two.threads(), 2);
+  EXPECT_GT(one.rebuilds(), 1u) << "no pair-list rebuild crossed: the test would prove little";
+  for (std::size_t p = 0; p < kParticles; ++p) {
+    ASSERT_EQ(one.particles().position[p], two.particles().position[p]) << "particle " << p;
+    ASSERT_EQ(one.particles().velocity[p], two.particles().velocity[p]) << "particle " << p;
   }
 }
 

@@ -9,15 +9,13 @@
 #include <string>
 
 #include <omp.h>
-#if defined(__SSE2__)
-#include <immintrin.h>
-#endif
 
 #include "contactcal/contact/error.h"
 #if defined(CONTACTCAL_PACKED_PAIR_LOOP)
 #include "contactcal/contact/packed_law.h"
 #endif
 #include "binary_io.h"
+#include "stream_record.h"
 
 namespace contactcal::dem {
 
@@ -92,37 +90,6 @@ OpenStep open_step(const PairList& pairs, const std::vector<std::size_t>& bounds
   return {pairs.span.data(),    pairs.first_entry.data(), pairs.entries.data(),
           pairs.load.data(),    pairs.engaged.data(),     bounds.data(),
           static_cast<int>(bounds.size()) - 1, half_kick};
-}
-
-// Writes `from` to `to` with non-temporal stores, which do not first read the lines they fill:
-// for records the caches cannot hold until they are read again, that read is memory traffic for
-// nothing (x86 SSE2; an ordinary copy elsewhere). An _mm_sfence must follow before another thread
-// reads them (stream_fence).
-template <class Record>
-CONTACTCAL_INLINE void stream_record(Record* to, const Record& from) {
-#if defined(__SSE2__)
-  static_assert(sizeof(Record) % sizeof(double) == 0);
-  constexpr std::size_t kDoubles = sizeof(Record) / sizeof(double);
-  const double* const source = reinterpret_cast<const double*>(&from);
-  double* const target = reinterpret_cast<double*>(to);
-  const auto one = [&](std::size_t d) {
-    long long bits;
-    std::memcpy(&bits, source + d, sizeof bits);
-    _mm_stream_si64(reinterpret_cast<long long*>(target + d), bits);
-  };
-  std::size_t d = 0;
-  if (reinterpret_cast<std::uintptr_t>(target) % 16 != 0) one(d++);
-  for (; d + 2 <= kDoubles; d += 2) _mm_stream_pd(target + d, _mm_loadu_pd(source + d));
-  if (d < kDoubles) one(d);
-#else
-  *to = from;
-#endif
-}
-
-CONTACTCAL_INLINE void stream_fence() {
-#if defined(__SSE2__)
-  _mm_sfence();
-#endif
 }
 
 std::string unstable_message(double time) {
@@ -1100,11 +1067,11 @@ void Bed::step() {
         // a miss to memory on large beds (perf: half the drift's samples on the 139392 bed).
         if (prefetch_wall_states && p + kWallPrefetchAhead < n &&
             loads.wall_engaged[p + kWallPrefetchAhead]) {
-          const char* const record =
+          const char* const history =
               reinterpret_cast<const char*>(&loads.wall_states[p + kWallPrefetchAhead]);
-          __builtin_prefetch(record);
-          __builtin_prefetch(record + 64);
-          __builtin_prefetch(record + sizeof(ContactState<double>) - 1);
+          __builtin_prefetch(history);
+          __builtin_prefetch(history + 64);
+          __builtin_prefetch(history + sizeof(ContactState<double>) - 1);
         }
         // After the old force was read: the totals of the new step begin here.
         start_totals(loads, wall_evaluate, p, *body);

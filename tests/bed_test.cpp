@@ -178,6 +178,25 @@ TEST(Bed, OneAndTwoThreadsGiveTheSameBed) {
   }
 }
 
+TEST(Bed, ImageShiftsCodeTheNineNearestImagesAndNothingElse) {
+  // The pair list keeps j's periodic image as one of nine codes (ImageShifts); a restart file
+  // holds the shifts as vectors, read back through code_of.
+  const double box = 6.0e-5;
+  const ImageShifts shifts(box);
+  for (std::uint8_t code = 0; code < ImageShifts::kCodes; ++code) {
+    EXPECT_EQ(ImageShifts::code_of(shifts.shift[code], box), code);
+    EXPECT_EQ(shifts.shift[code].z(), 0.0);
+    // Each component exactly -L, 0 or L (as nearest_image_shift gives them: box * round(...)).
+    EXPECT_EQ(shifts.shift[code].x(), box * (code % 3 - 1.0)) << int(code);
+    EXPECT_EQ(shifts.shift[code].y(), box * (code / 3 - 1.0)) << int(code);
+  }
+  EXPECT_EQ(ImageShifts::code_of(Vec3<double>(-0.0, -0.0, 0.0), box), 4);  // box * round(-0.3)
+  for (const Vec3<double>& not_an_image :
+       {Vec3<double>(0.5 * box, 0.0, 0.0), Vec3<double>(2.0 * box, 0.0, 0.0),
+        Vec3<double>(0.0, -box * (1.0 + 1e-15), 0.0), Vec3<double>(0.0, 0.0, box)})
+    EXPECT_EQ(ImageShifts::code_of(not_an_image, box), ImageShifts::kCodes) << not_an_image.transpose();
+}
+
 TEST(Bed, StreamRecordWritesTheRecordsBytesAndNoOthers) {
   // A record of 17 doubles (the pair loop's) and one of 3, at a 16-byte aligned place and at one
   // 8 bytes off (every other record of 136 bytes): the same bytes as a copy, the guards around

@@ -112,6 +112,20 @@ CONTACTCAL_INLINE Vec3<double> nearest_image_shift(const Vec3<double>& from, con
 
 }  // namespace
 
+ImageShifts::ImageShifts(double box) {
+  for (int dy = -1; dy <= 1; ++dy)
+    for (int dx = -1; dx <= 1; ++dx)
+      shift[static_cast<std::size_t>((dx + 1) + 3 * (dy + 1))] = Vec3<double>(dx * box, dy * box, 0.0);
+}
+
+std::uint8_t ImageShifts::code_of(const Vec3<double>& shift, double box) {
+  // -0.0 == 0.0: nearest_image_shift gives box * round(-0.3) = -0.0; the image is the same.
+  const auto step = [box](double x) { return x == 0.0 ? 0 : x == box ? 1 : x == -box ? -1 : 2; };
+  const int dx = step(shift.x()), dy = step(shift.y());
+  if (dx == 2 || dy == 2 || shift.z() != 0.0) return kCodes;
+  return static_cast<std::uint8_t>((dx + 1) + 3 * (dy + 1));
+}
+
 // What a particle's totals of force and torque start from, before the pair loop adds its pairs:
 // gravity, the drag on the translation, the base wall z = 0 and the indenter (one history per
 // particle and body). Copied into the loop that uses it, so that its pointers stay in registers.
@@ -592,9 +606,14 @@ void Bed::rebuild_pairs() {
       ++b;
     }
   }
-  next.offset.resize(count);
-  for (std::size_t k = 0; k < count; ++k)
-    next.offset[k] = periodic_offset(P.position[next.i[k]], P.position[next.j[k]]);
+  next.image.resize(count);
+  for (std::size_t k = 0; k < count; ++k) {
+    // The positions were just wrapped into the box: the nearest image is at most a side away.
+    next.image[k] = ImageShifts::code_of(
+        periodic_offset(P.position[next.i[k]], P.position[next.j[k]]), box_);
+    if (next.image[k] == ImageShifts::kCodes)
+      throw Error("bed: a pair's nearest periodic image is more than a box side away");
+  }
   next.engaged.resize(count);
   for (std::size_t k = 0; k < count; ++k) next.engaged[k] = next.state.sliding[k].in_contact;
   next.load.assign(2 * count, PairList::Load{Vec3<double>::Zero(), Vec3<double>::Zero()});
@@ -754,7 +773,8 @@ void Bed::compute_forces(double history_dt, bool pairs_up_to_date, bool hot_pack
       const HotBody* const hot = hot_.data();
       const std::uint32_t* const first = pairs_.i.data();
       const std::uint32_t* const second = pairs_.j.data();
-      const Vec3<double>* const offset = pairs_.offset.data();
+      const std::uint8_t* const image_code = pairs_.image.data();
+      const ImageShifts shifts(box_);
       PairHistory& history = pairs_.state;
       const std::uint32_t* const slot = pairs_.slot.data();
       double* const virial = pairs_.virial.data();
@@ -766,7 +786,8 @@ void Bed::compute_forces(double history_dt, bool pairs_up_to_date, bool hot_pack
       const auto passed_over = [&](std::size_t k, const HotBody& a, const HotBody& b) {
         if (engaged[k]) return false;
         const double reach = a.radius + b.radius + range;
-        return (a.position - Vec3<double>(b.position + offset[k])).squaredNorm() >= reach * reach;
+        return (a.position - Vec3<double>(b.position + shifts.shift[image_code[k]])).squaredNorm() >=
+               reach * reach;
       };
       // f_i . l_ij over x and y, for lateral_stress (l_ij = x_i - image of x_j).
       const auto virial_of = [](const auto& force, const auto& centre, const auto& image) {
@@ -840,7 +861,6 @@ void Bed::compute_forces(double history_dt, bool pairs_up_to_date, bool hot_pack
               __builtin_prefetch(record);
               __builtin_prefetch(record + 64);
               __builtin_prefetch(record + sizeof(HotBody) - 1);
-              __builtin_prefetch(&offset[k]);
             }
             active[count] = static_cast<std::uint32_t>(k);
             active_i[count] = &a;
@@ -862,7 +882,7 @@ void Bed::compute_forces(double history_dt, bool pairs_up_to_date, bool hot_pack
             const PackedBodies i = packed_bodies(i_body), j = packed_bodies(j_body);
             // j's image: per lane the same sum as j.position + offset one pair at a time.
             const Vec3<Pack> image(
-                j.position + vector_pack_of([&](int l) { return offset[pair[l]]; }));
+                j.position + vector_pack_of([&](int l) { return shifts.shift[image_code[pair[l]]]; }));
             const auto g =
                 sphere_sphere_geometry<Pack>(i.position, i.radius, i.mass, image, j.radius, j.mass);
             const auto kinematics = packed.kinematics(g, i.predicted_velocity, i.predicted_spin,
@@ -896,7 +916,7 @@ void Bed::compute_forces(double history_dt, bool pairs_up_to_date, bool hot_pack
         const std::uint32_t i = first[k], j = second[k];
         const HotBody& a = hot[i];
         const HotBody& b = hot[j];
-        const Vec3<double> image = b.position + offset[k];
+        const Vec3<double> image = b.position + shifts.shift[image_code[k]];
         if (passed_over(k, a, b)) continue;
         ContactState<double> state = history.get(k);
         const auto g = sphere_sphere_geometry(a.position, a.radius, a.mass, image, b.radius, b.mass);
@@ -1133,7 +1153,7 @@ void Bed::relax_lateral_stress() {
   };
   for (auto& x : P.position) stretch(x);
   for (auto& x : built_at_) stretch(x);
-  for (auto& x : pairs_.offset) stretch(x);
+  // The pairs' image shifts are multiples of the box side (ImageShifts): they follow it.
   indenter_centre_.x() *= scale;
   indenter_centre_.y() *= scale;
 }
@@ -1167,7 +1187,7 @@ ContactGeometry<double> Bed::pair_geometry(std::size_t k) const {
   const auto& P = particles_;
   const std::uint32_t i = pairs_.i[k], j = pairs_.j[k];
   return sphere_sphere_geometry(P.position[i], P.radius[i], P.mass[i],
-                                Vec3<double>(P.position[j] + pairs_.offset[k]), P.radius[j],
+                                Vec3<double>(P.position[j] + ImageShifts(box_).shift[pairs_.image[k]]), P.radius[j],
                                 P.mass[j]);
 }
 
@@ -1294,7 +1314,13 @@ void Bed::save_state(std::vector<char>& out) const {
   put_vector(out, P.id);
   put_vector(out, pairs_.i);
   put_vector(out, pairs_.j);
-  put_vector(out, pairs_.offset);
+  {
+    // The shifts as vectors, as before they were coded (the file format is kept).
+    const ImageShifts shifts(box_);
+    std::vector<Vec3<double>> offsets(pairs_.size());
+    for (std::size_t k = 0; k < offsets.size(); ++k) offsets[k] = shifts.shift[pairs_.image[k]];
+    put_vector(out, offsets);
+  }
   // The histories as whole ContactStates, as before they were split (the file format is kept).
   std::vector<ContactState<double>> histories(pairs_.state.size());
   for (std::size_t k = 0; k < histories.size(); ++k) histories[k] = pairs_.state.get(k);
@@ -1341,7 +1367,15 @@ void Bed::load_state(binary_io::Reader& in) {
   get_vector(in, P.id);
   get_vector(in, pairs_.i);
   get_vector(in, pairs_.j);
-  get_vector(in, pairs_.offset);
+  std::vector<Vec3<double>> offsets;
+  get_vector(in, offsets);
+  pairs_.image.resize(offsets.size());
+  for (std::size_t k = 0; k < offsets.size(); ++k) {
+    pairs_.image[k] = ImageShifts::code_of(offsets[k], box_);
+    if (pairs_.image[k] == ImageShifts::kCodes)
+      throw InputError("restart file is inconsistent (pair " + std::to_string(k) +
+                       "'s periodic image is not a box side or none away in x and y)");
+  }
   {
     std::vector<ContactState<double>> histories;
     get_vector(in, histories);
@@ -1365,7 +1399,7 @@ void Bed::load_state(binary_io::Reader& in) {
   if (P.velocity.size() != n || wall_states_.size() != n || indenter_contacts_.state.size() != n ||
       indenter_contacts_.force.size() != n || indenter_contacts_.torque.size() != n ||
       pairs_.first_entry.size() != n + 1 ||
-      pairs_.j.size() != pairs_.size() || pairs_.offset.size() != pairs_.size() ||
+      pairs_.j.size() != pairs_.size() || pairs_.image.size() != pairs_.size() ||
       pairs_.state.size() != pairs_.size() || pairs_.virial.size() != pairs_.size())
     throw InputError("restart file is inconsistent (array sizes differ)");
   for (std::size_t k = 0; k < pairs_.size(); ++k)

@@ -236,11 +236,23 @@ static_assert(sizeof(PairHistory::Sliding) + sizeof(PairHistory::Rest) ==
                   sizeof(ContactState<double>),
               "ContactState has a field PairHistory does not keep (get, set)");
 
-// The pair list, in the order of (min(i, j), max(i, j)); j's image is at position[j] + offset.
-// A pair keeps its orientation across rebuilds: its history is written from i's side.
+// j's periodic image relative to position[j]: (dx L, dy L, 0) for dx, dy in {-1, 0, 1} and the
+// box side L, as one code (dx + 1) + 3 (dy + 1): one byte a pair where the vector took 24, read
+// for every pair of every step (on the 139392 bed 70 bytes a particle-step).
+struct ImageShifts {
+  static constexpr std::uint8_t kCodes = 9;
+  std::array<Vec3<double>, kCodes> shift;
+  explicit ImageShifts(double box);
+  // The code of a shift that is one of the nine (component by component equal), else kCodes.
+  static std::uint8_t code_of(const Vec3<double>& shift, double box);
+};
+
+// The pair list, in the order of (min(i, j), max(i, j)); j's image is at position[j] +
+// ImageShifts(box).shift[image]. A pair keeps its orientation across rebuilds: its history is
+// written from i's side.
 struct PairList {
   std::vector<std::uint32_t> i, j;
-  std::vector<Vec3<double>> offset;
+  std::vector<std::uint8_t> image;  // ImageShifts code
   PairHistory state;
   // The force loop adds a pair's force and torques to its particles' totals directly, in pair
   // order, where one thread evaluates all of a particle's pairs. A particle whose pairs two

@@ -576,13 +576,15 @@ TEST(Bed, RestartedRunEqualsUninterruptedRun) {
   BedRun uninterrupted(p, short_sinter, {Stage::deposit, Stage::sinter});
   ASSERT_EQ(run_bed(uninterrupted, options), BedRunStatus::finished);
 
-  // Interrupted by a "signal" 0.2 s into the run, then continued from the file.
+  // Interrupted by a "signal" 50 ms into the run, then continued from the file. In-process, so
+  // early is safe on a slow machine; each run took 0.5 s on session 19's VM, so 0.2 s left a
+  // machine twice as fast little margin.
   volatile std::sig_atomic_t stop = 0;
   BedRunOptions interrupting = options;
   interrupting.stop = &stop;
   BedRun first(p, short_sinter, {Stage::deposit, Stage::sinter});
   std::thread timer([&stop]() {
-    std::this_thread::sleep_for(std::chrono::milliseconds(200));
+    std::this_thread::sleep_for(std::chrono::milliseconds(50));
     stop = 1;
   });
   const BedRunStatus status = run_bed(first, interrupting);

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
+#include <cstdlib>
 #include <cstring>
 #include <numbers>
 #include <random>
@@ -782,12 +783,20 @@ void Bed::compute_forces(double history_dt, bool pairs_up_to_date, bool hot_pack
       // A pair that is not engaged has zero forces (its last evaluation was out of range, or it
       // is new): it is passed over unless it has come within reach (image: j's periodic image).
       // An engaged pair (most pairs) is decided by its byte alone: neither j's image nor the
-      // reach is formed (callgrind: 1.5% of the linear law's step).
-      const auto passed_over = [&](std::size_t k, const HotBody& a, const HotBody& b) {
+      // reach is formed (callgrind: 1.5% of the linear law's step). The test reads the particles'
+      // positions and radii (as the drift wrote them, the records' values), not the records: on
+      // the 139392 bed a pair out of contact was often the first to touch i's record in the
+      // step, a miss to memory, where the compact arrays are more likely cached (bed_bench
+      // --only linear:64:1, one binary switched by a variable, three rounds: 97.6..101.1 against
+      // 110.5..119.3 ns a particle-step; alternating binaries on a loaded VM: 0.98..1.32).
+      const Vec3<double>* const position = P.position.data();
+      const double* const radius = P.radius.data();
+      const auto passed_over = [&](std::size_t k) {
         if (engaged[k]) return false;
-        const double reach = a.radius + b.radius + range;
-        return (a.position - Vec3<double>(b.position + shifts.shift[image_code[k]])).squaredNorm() >=
-               reach * reach;
+        const std::uint32_t i = first[k], j = second[k];
+        const double reach = radius[i] + radius[j] + range;
+        return (position[i] - Vec3<double>(position[j] + shifts.shift[image_code[k]]))
+                   .squaredNorm() >= reach * reach;
       };
       // f_i . l_ij over x and y, for lateral_stress (l_ij = x_i - image of x_j).
       const auto virial_of = [](const auto& force, const auto& centre, const auto& image) {
@@ -851,9 +860,9 @@ void Bed::compute_forces(double history_dt, bool pairs_up_to_date, bool hot_pack
           int count = 0;
           const std::size_t block_end = std::min(end, block_start + kBlock);
           for (std::size_t k = block_start; k < block_end; ++k) {
+            if (passed_over(k)) continue;
             const HotBody& a = hot[first[k]];
             const HotBody& b = hot[second[k]];
-            if (passed_over(k, a, b)) continue;
             if (prefetch_bodies) {
               // The records the pack will read, requested now: this loop then has a block's
               // misses in flight at once, as it had when it read j's position for every pair.
@@ -917,7 +926,7 @@ void Bed::compute_forces(double history_dt, bool pairs_up_to_date, bool hot_pack
         const HotBody& a = hot[i];
         const HotBody& b = hot[j];
         const Vec3<double> image = b.position + shifts.shift[image_code[k]];
-        if (passed_over(k, a, b)) continue;
+        if (passed_over(k)) continue;
         ContactState<double> state = history.get(k);
         const auto g = sphere_sphere_geometry(a.position, a.radius, a.mass, image, b.radius, b.mass);
         // Dashpots see the predicted end-of-step velocities, springs the half-step ones (as the

@@ -194,7 +194,8 @@ TEST(Bed, ImageShiftsCodeTheNineNearestImagesAndNothingElse) {
   for (const Vec3<double>& not_an_image :
        {Vec3<double>(0.5 * box, 0.0, 0.0), Vec3<double>(2.0 * box, 0.0, 0.0),
         Vec3<double>(0.0, -box * (1.0 + 1e-15), 0.0), Vec3<double>(0.0, 0.0, box)})
-    EXPECT_EQ(ImageShifts::code_of(not_an_image, box), ImageShifts::kCodes) << not_an_image.transpose();
+    EXPECT_EQ(ImageShifts::code_of(not_an_image, box), ImageShifts::kCodes)
+        << not_an_image.transpose();
 }
 
 TEST(Bed, StreamRecordWritesTheRecordsBytesAndNoOthers) {

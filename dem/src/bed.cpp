@@ -3,7 +3,6 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
-#include <cstdlib>
 #include <cstring>
 #include <numbers>
 #include <random>
@@ -116,7 +115,8 @@ CONTACTCAL_INLINE Vec3<double> nearest_image_shift(const Vec3<double>& from, con
 ImageShifts::ImageShifts(double box) {
   for (int dy = -1; dy <= 1; ++dy)
     for (int dx = -1; dx <= 1; ++dx)
-      shift[static_cast<std::size_t>((dx + 1) + 3 * (dy + 1))] = Vec3<double>(dx * box, dy * box, 0.0);
+      shift[static_cast<std::size_t>((dx + 1) + 3 * (dy + 1))] =
+          Vec3<double>(dx * box, dy * box, 0.0);
 }
 
 std::uint8_t ImageShifts::code_of(const Vec3<double>& shift, double box) {
@@ -891,7 +891,8 @@ void Bed::compute_forces(double history_dt, bool pairs_up_to_date, bool hot_pack
             const PackedBodies i = packed_bodies(i_body), j = packed_bodies(j_body);
             // j's image: per lane the same sum as j.position + offset one pair at a time.
             const Vec3<Pack> image(
-                j.position + vector_pack_of([&](int l) { return shifts.shift[image_code[pair[l]]]; }));
+                j.position +
+                vector_pack_of([&](int l) { return shifts.shift[image_code[pair[l]]]; }));
             const auto g =
                 sphere_sphere_geometry<Pack>(i.position, i.radius, i.mass, image, j.radius, j.mass);
             const auto kinematics = packed.kinematics(g, i.predicted_velocity, i.predicted_spin,
@@ -1044,12 +1045,14 @@ void Bed::step() {
       Vec3<double>* const spin = P.spin.data();
       HotBody* const hot = hot_.data();
       // Where the records outgrow a core's L2, the pair loop reads them back from memory anyway:
-      // written past the caches (stream_record). bed_bench --only linear:64:1, four alternating
-      // rounds: 1.06x, and 1.10x together with the predictions left out of the arrays (below).
+      // written past the caches (stream_record). bed_bench --only linear:64:1, one binary
+      // switched by a variable, four rounds: 1.06x, and 1.10x with the predictions left out of
+      // the arrays too (below); both with the wall prefetch, four alternating rounds against
+      // 8fa8288: 1.16..1.25x.
       const bool stream_records = n * sizeof(HotBody) > (std::size_t{1} << 20);
       // Where the wall's histories outgrow a core's L2, as for the pair loop's bodies.
-      // bed_bench --only linear:64:1, three alternating rounds: 1.10x (115 -> 104 ns a
-      // particle-step); the distance (8 to 64 particles) made no difference.
+      // bed_bench --only linear:64:1, five alternating rounds against 8fa8288: 1.12x (1.11..1.24);
+      // the distance (8 to 64 particles) made no difference.
       const bool prefetch_wall_states =
           loads.base_wall && n * sizeof(ContactState<double>) > (std::size_t{1} << 20);
       constexpr std::size_t kWallPrefetchAhead = 16;
@@ -1195,8 +1198,8 @@ Vec3<double> Bed::momentum() const {
 ContactGeometry<double> Bed::pair_geometry(std::size_t k) const {
   const auto& P = particles_;
   const std::uint32_t i = pairs_.i[k], j = pairs_.j[k];
-  return sphere_sphere_geometry(P.position[i], P.radius[i], P.mass[i],
-                                Vec3<double>(P.position[j] + ImageShifts(box_).shift[pairs_.image[k]]), P.radius[j],
+  const Vec3<double> image = P.position[j] + ImageShifts(box_).shift[pairs_.image[k]];
+  return sphere_sphere_geometry(P.position[i], P.radius[i], P.mass[i], image, P.radius[j],
                                 P.mass[j]);
 }
 

@@ -141,7 +141,8 @@ TEST(Bed, ReadingTheParticlesBetweenStepsChangesNoBit) {
   // A step is left open (Bed::close_step: the closing half kick, and on two threads the sums of
   // the shared particles' stored sides). Closing it early, by reading the particles after every
   // step, must give the bits of closing it in the next drift, across pair-list rebuilds, on one
-  // thread and on two.
+  // thread and on two. It also fails if a rebuild packs the records from predictions the drift
+  // left only in the records (Bed::predictions_to_arrays left out of rebuild_pairs; checked).
   for (const int threads : {1, 2}) {
     Bed read = periodic_gas(300, threads, kWithTorques), unread = periodic_gas(300, threads, kWithTorques);
     for (int s = 0; s < 1500; ++s) {

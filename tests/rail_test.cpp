@@ -86,8 +86,14 @@ TEST_P(BundledSteepRail, ConvergesToTheEnergyBalance) {
   RailConfig config = testing::with_defaults<RailConfig>();
   config.rail_angle = c.degrees * std::numbers::pi / 180.0;
   config.speed = c.speed;
+  // The energy balance below takes this file's rolling and torsion mu (lambda = r) and pull-off
+  // force as this test's constants: a changed file must fail here, not in the balance.
+  ASSERT_EQ(std::get<LinearRolling<double>>(set.contact.rolling).mu, kMuRolling);
+  ASSERT_EQ(std::get<LinearTorsion<double>>(set.contact.torsion).mu, kMuTorsion);
+  if (c.adhesion) {
+    ASSERT_EQ(std::get<LinearReversibleAdhesion<double>>(set.contact.adhesion).f_pull, kPullOff);
+  }
   const Curve curve = simulate_rail(set, set, config);
-  // The file's rolling and torsion mu (lambda = r) and pull-off force are this test's.
   const auto [rolling, torsion] =
       energy_balance(curve, config.rail_angle, c.adhesion ? kPullOff : 0.0);
   EXPECT_NEAR(curve.result("mean_lateral_force").value / (rolling + torsion), 1.0, 0.02);

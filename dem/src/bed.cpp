@@ -1386,7 +1386,10 @@ void Bed::load_state(binary_io::Reader& in) {
     pairs_.image[k] = ImageShifts::code_of(offsets[k], box_);
     if (pairs_.image[k] == ImageShifts::kCodes)
       throw InputError("restart file is inconsistent (pair " + std::to_string(k) +
-                       "'s periodic image is not a box side or none away in x and y)");
+                       "'s periodic image shift is (" + detail::format_number(offsets[k].x()) +
+                       ", " + detail::format_number(offsets[k].y()) + ", " +
+                       detail::format_number(offsets[k].z()) + ") m; expected -L, 0 or L in x and " +
+                       "y and 0 in z, with the box side L = " + detail::format_number(box_) + " m)");
   }
   {
     std::vector<ContactState<double>> histories;

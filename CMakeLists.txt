@@ -51,7 +51,8 @@ endif()
 # four lanes is split into SSE2 halves and runs slower than one contact at a time, so the pair
 # loop then takes the one-contact law. On by default where the build machine runs AVX2 code
 # (checked below); only those files get -mavx2, as the libraries users link (Ceres) are built for
-# baseline x86-64. No -mfma: without fused multiply-adds every product and sum is rounded as in
+# baseline x86-64. No -mfma (the AVX-512 set below needs it, with the same -ffp-contract=off):
+# without fused multiply-adds every product and sum is rounded as in
 # the baseline build (-ffp-contract=off says so explicitly).
 include(CheckCXXSourceRuns)
 set(CMAKE_REQUIRED_FLAGS -mavx2)
@@ -60,9 +61,30 @@ check_cxx_source_runs("int main() { return __builtin_cpu_supports(\"avx2\") ? 0 
 unset(CMAKE_REQUIRED_FLAGS)
 option(CONTACTCAL_AVX2 "Evaluate the bed's pair contacts four at a time with AVX2"
        ${CONTACTCAL_HOST_RUNS_AVX2})
+# Where the build machine has AVX-512 (F, VL, DQ), the same four-lane packs are compiled with its
+# 32 vector registers instead of AVX2's 16: the packed laws spill less (bed_bench --only
+# linear:1:1 and full:1:1, five alternating rounds: 66.2 against 78.5 and 122.0 against 131.2 ns
+# a particle-step, docs/performance.md, session 20). No 512-bit vectors or moves
+# (-mprefer-vector-width=256 -mmove-max=256 -mstore-max=256): with the first two flags alone GCC
+# copied the packs' structs with 512-bit moves, and the gathered-history benchmark ran slower
+# than with AVX2 (23.4..26.5 against 20.6..21.7 ns a contact). Eigen requires -mfma with
+# -mavx512f; -ffp-contract=off still keeps GCC from fusing any product and sum, so every rounding
+# is the baseline build's (the 150-particle bed's files are byte for byte those of the AVX2 build).
+# Checked with every flag, so that a compiler without one (-mmove-max is GCC 12's) leaves it off.
+set(CONTACTCAL_AVX512VL_OPTIONS -mfma -mavx512f -mavx512vl -mavx512dq -mprefer-vector-width=256
+    -mmove-max=256 -mstore-max=256)
+list(JOIN CONTACTCAL_AVX512VL_OPTIONS " " CMAKE_REQUIRED_FLAGS)
+check_cxx_source_runs("int main() { return __builtin_cpu_supports(\"avx512f\") && __builtin_cpu_supports(\"avx512vl\") && __builtin_cpu_supports(\"avx512dq\") ? 0 : 1; }"
+                      CONTACTCAL_HOST_RUNS_AVX512VL)
+unset(CMAKE_REQUIRED_FLAGS)
+option(CONTACTCAL_AVX512VL "Compile the four-lane packs with AVX-512VL's 32 vector registers"
+       ${CONTACTCAL_HOST_RUNS_AVX512VL})
 set(CONTACTCAL_PACK_OPTIONS "")
 if(CONTACTCAL_AVX2 AND NOT CONTACTCAL_SANITIZE AND NOT CONTACTCAL_FUZZ)
   set(CONTACTCAL_PACK_OPTIONS -mavx2 -ffp-contract=off)
+  if(CONTACTCAL_AVX512VL)
+    list(APPEND CONTACTCAL_PACK_OPTIONS ${CONTACTCAL_AVX512VL_OPTIONS})
+  endif()
 endif()
 
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)

@@ -5,7 +5,14 @@ target_include_directories(contactcal_dem PUBLIC include)
 target_link_libraries(contactcal_dem PUBLIC contactcal_contact contactcal_data OpenMP::OpenMP_CXX)
 if(CONTACTCAL_PACK_OPTIONS)
   # The pair loop on packs of contacts (top-level CMakeLists.txt, CONTACTCAL_AVX2).
-  set_source_files_properties(src/bed.cpp PROPERTIES COMPILE_OPTIONS "${CONTACTCAL_PACK_OPTIONS}"
+  set(BED_OPTIONS ${CONTACTCAL_PACK_OPTIONS})
+  if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
+    # GCC's scheduling before register allocation, aware of the registers it leaves: the packed
+    # laws spill less (bed_bench --only linear:1:1, eight alternating rounds: 59.6 against 60.9 ns
+    # a particle-step; full:1:1, four: 109.8 against 113.9). Scheduling changes no rounding.
+    list(APPEND BED_OPTIONS -fschedule-insns -fsched-pressure)
+  endif()
+  set_source_files_properties(src/bed.cpp PROPERTIES COMPILE_OPTIONS "${BED_OPTIONS}"
                               COMPILE_DEFINITIONS CONTACTCAL_PACKED_PAIR_LOOP)
 endif()
 if(CONTACTCAL_SANITIZE)

@@ -43,8 +43,11 @@ contactcal_test(pack_test)
 # With the bed's pack options, so that the AVX path of the packs' transposes and arithmetic is
 # tested directly (the sanitizer build, whose options are empty, tests the portable path).
 # Its own flags, so not the other tests' precompiled header (GCC would refuse it with a warning).
+# And at -O3, as bed.cpp is built: Pack.PackOptionsRoundTheOneContactLawAsTheBaselineBuild checks
+# that this code rounds as the baseline build's, and at -O1 GCC fuses no product and sum anyway.
 if(CONTACTCAL_PACK_OPTIONS)
-  target_compile_options(pack_test PRIVATE ${CONTACTCAL_PACK_OPTIONS})
+  target_compile_options(pack_test PRIVATE $<$<CONFIG:Release,RelWithDebInfo>:-O3>
+                         ${CONTACTCAL_PACK_OPTIONS})
   set_target_properties(pack_test PROPERTIES DISABLE_PRECOMPILE_HEADERS ON)
 endif()
 contactcal_test(integrator_test)

@@ -155,6 +155,46 @@ TEST(Pack, FullChapterLawOnFourLanesEqualsItOneContactAtATime) {
   }
 }
 
+// This file is compiled with the bed's pack options (AVX2, or the AVX-512 set with the -mfma that
+// Eigen requires: top-level CMakeLists.txt), ContactModel::evaluate in contact/ with the baseline
+// x86-64 options. The one-contact law compiled here must round as there, to the bit, or the bed
+// would not give the baseline build's numbers: -ffp-contract=off must keep every product and sum
+// apart, and nothing in Eigen may fuse them. (Compiled with -ffp-contract=fast, GCC fused 1639
+// products and sums in this file, and the test failed at step 276 of the first lane: checked.)
+TEST(Pack, PackOptionsRoundTheOneContactLawAsTheBaselineBuild) {
+  const Motion motion;
+  for (const ContactModel<double>& model : {chapter_law(0.5), linear_law()}) {
+    bool ran = false;
+    with_compiled_law(model, [&](const auto& law) {
+      ran = true;
+      for (int lane = 0; lane < kPackLanes; ++lane) {
+        ContactState<double> baseline, here;
+        int touching = 0;
+        for (int step = 0; step < 3000; ++step) {
+          const auto g = sphere_sphere_geometry<double>(motion.centre(lane, step), motion.radius,
+                                                        motion.mass, V::Zero(), motion.radius,
+                                                        motion.mass);
+          const V v = motion.velocity(lane, step), w = motion.spin(lane, step);
+          const auto k = contact_kinematics<double>(g, v, w, V::Zero(), V::Zero());
+          const auto a = model.evaluate(g, k, baseline, 1e-6, 400.0);
+          const auto b = law(g, law.kinematics(g, v, w, V::Zero(), V::Zero()), here, 1e-6, 400.0,
+                             nullptr);
+          touching += a.active;
+          for (int c = 0; c < 3; ++c) {
+            ASSERT_EQ(a.force_on_i[c], b.force_on_i[c]) << "lane " << lane << " step " << step;
+            ASSERT_EQ(a.torque_on_i[c], b.torque_on_i[c]) << "lane " << lane << " step " << step;
+            ASSERT_EQ(baseline.sliding_spring[c], here.sliding_spring[c]) << "step " << step;
+            ASSERT_EQ(baseline.rolling_spring[c], here.rolling_spring[c]) << "step " << step;
+          }
+          ASSERT_EQ(baseline.plastic_overlap, here.plastic_overlap) << "step " << step;
+        }
+        EXPECT_GT(touching, 1000) << "lane " << lane << ": too few steps in contact to compare";
+      }
+    });
+    EXPECT_TRUE(ran);
+  }
+}
+
 TEST(Pack, LinearLawOnFourLanesEqualsItOneContactAtATime) {
   bool ran = false;
   with_compiled_law(linear_law(), [&](const auto& law) {

@@ -76,8 +76,10 @@ option(CONTACTCAL_AVX2 "Evaluate the bed's pair contacts four at a time with AVX
 set(CONTACTCAL_AVX512VL_OPTIONS -mfma -mavx512f -mavx512vl -mavx512dq -mprefer-vector-width=256
     -mmove-max=256 -mstore-max=256)
 list(JOIN CONTACTCAL_AVX512VL_OPTIONS " " CMAKE_REQUIRED_FLAGS)
-check_cxx_source_runs("int main() { return __builtin_cpu_supports(\"avx512f\") && __builtin_cpu_supports(\"avx512vl\") && __builtin_cpu_supports(\"avx512dq\") ? 0 : 1; }"
-                      CONTACTCAL_HOST_RUNS_AVX512VL)
+check_cxx_source_runs("int main() {
+  return __builtin_cpu_supports(\"avx512f\") && __builtin_cpu_supports(\"avx512vl\") &&
+         __builtin_cpu_supports(\"avx512dq\") ? 0 : 1;
+}" CONTACTCAL_HOST_RUNS_AVX512VL)
 unset(CMAKE_REQUIRED_FLAGS)
 option(CONTACTCAL_AVX512VL "Compile the four-lane packs with AVX-512VL's 32 vector registers"
        ${CONTACTCAL_HOST_RUNS_AVX512VL})

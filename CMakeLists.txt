@@ -63,7 +63,7 @@ option(CONTACTCAL_AVX2 "Evaluate the bed's pair contacts four at a time with AVX
        ${CONTACTCAL_HOST_RUNS_AVX2})
 # Where the build machine has AVX-512 (F, VL, DQ), the same four-lane packs are compiled with its
 # 32 vector registers instead of AVX2's 16: the packed laws spill less (the linear law's pair
-# loop has 133 instead of 294 vector loads and stores on the stack, objdump) and run faster
+# loop has 169 instead of 294 vector loads and stores on the stack, objdump) and run faster
 # (bed_bench --only linear:1:1 and full:1:1, five alternating rounds: 66.2 against 78.5 and 122.0
 # against 131.2 ns a particle-step, docs/performance.md, session 20). No 512-bit vectors or moves
 # (-mprefer-vector-width=256 -mmove-max=256 -mstore-max=256): with the first two flags alone GCC

@@ -8,8 +8,10 @@ if(CONTACTCAL_PACK_OPTIONS)
   set(BED_OPTIONS ${CONTACTCAL_PACK_OPTIONS})
   if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
     # GCC's scheduling before register allocation, aware of the registers it leaves: the packed
-    # laws spill less (bed_bench --only linear:1:1, eight alternating rounds: 59.6 against 60.9 ns
-    # a particle-step; full:1:1, four: 109.8 against 113.9). Scheduling changes no rounding.
+    # laws spill less (the linear law's pair loop, with the AVX-512 set: 133 instead of 169 vector
+    # loads and stores on the stack, objdump) and run faster (bed_bench --only linear:1:1, eight
+    # alternating rounds: 59.6 against 60.9 ns a particle-step; full:1:1, four: 109.8 against
+    # 113.9). Scheduling changes no rounding.
     list(APPEND BED_OPTIONS -fschedule-insns -fsched-pressure)
   endif()
   set_source_files_properties(src/bed.cpp PROPERTIES COMPILE_OPTIONS "${BED_OPTIONS}"

@@ -161,6 +161,7 @@ TEST(Pack, FullChapterLawOnFourLanesEqualsItOneContactAtATime) {
 // would not give the baseline build's numbers: -ffp-contract=off must keep every product and sum
 // apart, and nothing in Eigen may fuse them. (Compiled with -ffp-contract=fast, GCC fused 1639
 // products and sums in this file, and the test failed at step 276 of the first lane: checked.)
+// In a build without pack options (the sanitizers') it compares the baseline with itself at -O1.
 TEST(Pack, PackOptionsRoundTheOneContactLawAsTheBaselineBuild) {
   const Motion motion;
   for (const ContactModel<double>& model : {chapter_law(0.5), linear_law()}) {
@@ -183,10 +184,15 @@ TEST(Pack, PackOptionsRoundTheOneContactLawAsTheBaselineBuild) {
           for (int c = 0; c < 3; ++c) {
             ASSERT_EQ(a.force_on_i[c], b.force_on_i[c]) << "lane " << lane << " step " << step;
             ASSERT_EQ(a.torque_on_i[c], b.torque_on_i[c]) << "lane " << lane << " step " << step;
+            ASSERT_EQ(a.torque_on_j[c], b.torque_on_j[c]) << "lane " << lane << " step " << step;
             ASSERT_EQ(baseline.sliding_spring[c], here.sliding_spring[c]) << "step " << step;
             ASSERT_EQ(baseline.rolling_spring[c], here.rolling_spring[c]) << "step " << step;
+            ASSERT_EQ(baseline.torsion_spring[c], here.torsion_spring[c]) << "step " << step;
           }
+          ASSERT_EQ(a.normal_load, b.normal_load) << "lane " << lane << " step " << step;
+          ASSERT_EQ(a.sinter_rate, b.sinter_rate) << "lane " << lane << " step " << step;
           ASSERT_EQ(baseline.plastic_overlap, here.plastic_overlap) << "step " << step;
+          ASSERT_EQ(baseline.max_overlap, here.max_overlap) << "step " << step;
         }
         EXPECT_GT(touching, 1000) << "lane " << lane << ": too few steps in contact to compare";
       }

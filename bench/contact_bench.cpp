@@ -41,6 +41,33 @@ void BM_FullContactEvaluation(benchmark::State& state) {
 }
 BENCHMARK(BM_FullContactEvaluation);
 
+// The first benchmark with the law compiled for its slots (ContactModel::with_fixed_slots) and
+// called out of line as evaluate() is: what the slots' run-time dispatch costs one contact.
+template <class Law>
+__attribute__((noinline)) CONTACTCAL_FLATTEN ContactForces<double> evaluate_out_of_line(
+    const Law& law, const ContactGeometry<double>& g, const ContactKinematics<double>& k,
+    ContactState<double>& s, double dt) {
+  return law(g, k, s, dt, 293.15, nullptr);
+}
+void BM_FullContactEvaluationFixedSlots(benchmark::State& state) {
+  const auto model = full_model();
+  model.with_fixed_slots([&](const auto& law) {
+    ContactState<double> history;
+    V ri(0.1e-6, 0.2e-6, 16.99e-6), rj(0, 0, 0);
+    const V vi(1e-3, -2e-3, -1e-3), wi(10, -20, 30), vj = V::Zero(), wj(-5, 2, 1);
+    double sink = 0;
+    for (auto _ : state) {
+      const auto g = sphere_sphere_geometry<double>(ri, 8.5e-6, 1e-11, rj, 8.5e-6, 1e-11);
+      const auto k = contact_kinematics<double>(g, vi, wi, vj, wj);
+      const auto f = evaluate_out_of_line(law, g, k, history, 1e-9);
+      sink += f.force_on_i.x();
+      ri.x() += 1e-15;  // as above
+      benchmark::DoNotOptimize(sink);
+    }
+  });
+}
+BENCHMARK(BM_FullContactEvaluationFixedSlots);
+
 // 1024 independent contacts, each with its own history, as a DEM force loop sees them.
 struct ContactBatch {
   static constexpr int kContacts = 1024;
@@ -59,7 +86,10 @@ struct ContactBatch {
     for (int c = 0; c < kContacts; ++c) {
       const auto g = sphere_sphere_geometry<double>(centres[c], 8.5e-6, 1e-11, rj, 8.5e-6, 1e-11);
       const auto k = contact_kinematics<double>(g, vi, wi, vj, wj);
-      sink += law(g, k, history[c]).force_on_i.x();
+      // The outputs a force loop adds to its particles (the bed's pair loop): the rest of the
+      // result may be left uncomputed where the law is inlined.
+      const auto f = law(g, k, history[c]);
+      sink += f.force_on_i.x() + f.torque_on_i.y() + f.torque_on_j.z();
     }
     return sink;
   }

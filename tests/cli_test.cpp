@@ -184,6 +184,14 @@ TEST(Cli, RunWritesEveryResultFileAndReplacesThePreviousResultsOnlyAtTheEnd) {
   std::stringstream text;
   text << html.rdbuf();
   EXPECT_NE(text.str().find("<img src=\"plots/rolling_untreated_lambda_a.svg\""), std::string::npos);
+  // The curve files name the data by file name, not by the path it was read from on this
+  // machine: each rail angle's points, then its line.
+  std::ifstream rail_curves(out + "/curves/rail.csv");
+  std::string line;
+  std::getline(rail_curves, line);  // the title
+  std::getline(rail_curves, line);  // the header
+  std::getline(rail_curves, line);
+  EXPECT_EQ(line.substr(0, line.find(",data,")), "\"rail.csv, 25 deg\"");
   // parameters.json is a complete parameter file: `simulate` accepts it.
   const CommandResult replay = calibrate("simulate friction_loop --params " + out + "/parameters.json");
   EXPECT_EQ(replay.code, 0) << replay.output;

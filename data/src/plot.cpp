@@ -55,12 +55,15 @@ bool plot_png_and_svg(const PlotSpec& spec, const std::filesystem::path& stem, s
       plot << " using 1:2:3 with yerrorbars pt 7 ps 0.5";
     else
       plot << " using 1:2 with points pt 7 ps 0.5";
+    if (s.color > 0) plot << " lc " << s.color;
     plot << " title " << quoted(s.label);
   }
   {
     std::ofstream out(script);
     out << "set title " << quoted(spec.title) << "\nset xlabel " << quoted(spec.x_label)
-        << "\nset ylabel " << quoted(spec.y_label) << "\nset key left top\nset grid\n"
+        << "\nset ylabel " << quoted(spec.y_label)
+        // Below the axes, where the key hides no curve or point.
+        << "\nset key below\nset grid\n"
         << "set terminal pngcairo size 900,600 noenhanced\nset output " << quoted(stem.string() + ".png")
         << "\n" << plot.str() << "\nset terminal svg size 900,600 noenhanced\nset output "
         << quoted(stem.string() + ".svg") << "\nreplot\nunset output\n";

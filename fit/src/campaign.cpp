@@ -293,10 +293,26 @@ CampaignSummary run_campaign(const Campaign& campaign, const std::filesystem::pa
     curve << "# " << fit.title << ": data and the fitted " << fit.model << " model\n"
           << "series,kind," << out.x_name << "[" << xu << "]," << out.y_name << "[" << yu << "],"
           << out.y_name << "_sigma[" << yu << "]\n";
-    PlotSpec spec{fit.title + " (" + out.result.model + ")", out.x_name + " [" + xu + "]",
-                  out.y_name + " [" + yu + "]", {}};
+    // Axis titles in words (the curve file keeps the column names).
+    const auto words = [](std::string name) {
+      std::replace(name.begin(), name.end(), '_', ' ');
+      return name;
+    };
+    PlotSpec spec{fit.title + " (" + out.result.model + ")", words(out.x_name) + " [" + xu + "]",
+                  words(out.y_name) + " [" + yu + "]", {}};
+    // Several point sets, each followed by its fitted line (the rail's angles): each pair in one
+    // colour.
+    const auto point_sets = std::count_if(out.series.begin(), out.series.end(),
+                                          [](const Series& s) { return !s.is_model; });
+    int color = 0;
+    bool after_points = false;
     for (const auto& s : out.series) {
       PlotSeries p{s.label, {}, {}, {}, s.is_model};
+      if (point_sets > 1) {
+        if (!(s.is_model && after_points)) ++color;
+        p.color = color;
+      }
+      after_points = !s.is_model;
       for (std::size_t i = 0; i < s.x.size(); ++i) {
         p.x.push_back(s.x[i] / xf);
         p.y.push_back(s.y[i] / yf);

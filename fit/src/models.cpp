@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <filesystem>
 #include <functional>
 #include <map>
 #include <memory>
@@ -14,6 +15,11 @@
 #include "contactcal/fit/residuals.h"
 
 namespace contactcal {
+
+std::string data_label(const Table& table) {
+  return std::filesystem::path(table.source).filename().string();
+}
+
 namespace {
 
 void require_points(const Table& table, std::size_t parameters, const std::string& model) {
@@ -75,7 +81,7 @@ FitOutput solve_against_load(FitProblem& problem, const Table& table, const Tabl
   FitOutput out;
   out.result = problem.solve(settings.options);
   out.set_axes("normal_load", "N", "lateral_force", "N");
-  out.series.push_back(data_series(table.source, load, lateral));
+  out.series.push_back(data_series(data_label(table), load, lateral));
   return out;
 }
 
@@ -234,7 +240,8 @@ FitOutput fit_rail(const Table& table, const FitSettings& settings) {
       if (!lateral.sigma.empty()) sigma.push_back(lateral.sigma[i]);
     }
     const auto [intercept, slope] = line_fit(*x, *y);
-    const std::string tag = detail::format_number(static_cast<double>(centi_degrees) / 100.0) + "deg";
+    const std::string degrees = detail::format_number(static_cast<double>(centi_degrees) / 100.0);
+    const std::string tag = degrees + "deg";  // in the parameter names
     std::vector<FitParameter> p = {
         {"mu_rail_" + tag, "1", slope > 0 ? slope : 1e-3, 0.0, kInfinity, "effective rail friction coefficient"},
         {"f_adhesion_rail_" + tag, "N", slope > 0 ? intercept / slope : 1e-4, -kInfinity, kInfinity,
@@ -242,9 +249,9 @@ FitOutput fit_rail(const Table& table, const FitSettings& settings) {
     FitProblem problem("rail " + tag, p, rows.size(), sigma);
     problem.add_points<2>(LineResidual{x.get(), y.get()});
     parts.push_back(problem.solve(settings.options));
-    out.series.push_back({table.source + " " + tag, *x, *y, sigma, false});
+    out.series.push_back({data_label(table) + ", " + degrees + " deg", *x, *y, sigma, false});
     const double mu = parts.back().values[0], fa = parts.back().values[1];
-    out.series.push_back(model_series(tag, 0.0, top, [=](double f) { return coulomb_line(mu, fa, f); }));
+    out.series.push_back(model_series("fit, " + degrees + " deg", 0.0, top, [=](double f) { return coulomb_line(mu, fa, f); }));
   }
   out.result = side_by_side("rail", parts);
   out.set_axes("normal_load", "N", "lateral_force", "N");
@@ -324,7 +331,7 @@ FitOutput fit_torsion(const Table& table, const FitSettings& settings) {
   for (std::size_t i = 0; i < table.rows(); ++i) {
     const long degrees = std::lround(angle.values[i] * 180.0 / std::numbers::pi);
     auto& g = groups[degrees];
-    g.label = table.source + " " + std::to_string(degrees) + " deg";
+    g.label = data_label(table) + ", " + std::to_string(degrees) + " deg";
     g.x.push_back(load.values[i]);
     g.y.push_back(residual.torsion_part[i]);
   }
@@ -370,7 +377,7 @@ FitOutput fit_roughness(const Table& table, const FitSettings& settings) {
   FitOutput out;
   out.result = problem.solve(settings.options);
   out.set_axes("rms_roughness", "m", "value", "1");
-  out.series.push_back(data_series(table.source, rms, value));
+  out.series.push_back(data_series(data_label(table), rms, value));
   const double b = out.result.values[0], c = out.result.values[1], d = out.result.values[2];
   const double top = *std::max_element(rms.values.begin(), rms.values.end());
   out.series.push_back(model_series("b + c exp(-rms/d)", 0.0, 1.2 * top,
@@ -404,7 +411,7 @@ FitOutput fit_hertz(const Table& table, const FitSettings& settings) {
   FitOutput out;
   out.result = problem.solve(settings.options);
   out.set_axes("displacement", "m", "normal_load", "N");
-  out.series.push_back(data_series(table.source, depth, load));
+  out.series.push_back(data_series(data_label(table), depth, load));
   const Eigen::VectorXd v = out.result.values;
   const double d_max = *std::max_element(depth.values.begin(), depth.values.end());
   out.series.push_back(model_series("Hertz", 0.0, d_max, [=](double x) {
@@ -445,7 +452,7 @@ FitOutput fit_sinter_closed_form(const Table& table, const FitSettings& settings
   FitOutput out;
   out.result = problem.solve(settings.options);
   out.set_axes("time", "s", "neck_radius", "m");
-  out.series.push_back(data_series(table.source, time, neck));
+  out.series.push_back(data_series(data_label(table), time, neck));
   const double tau = out.result.values[0], n = power_law ? out.result.values[1] : 1.0;
   const double t_max = *std::max_element(time.values.begin(), time.values.end());
   const std::string label = law == NeckLaw::frenkel            ? "Frenkel"

@@ -76,7 +76,7 @@ FitOutput fit_friction_loop_replay(const Table& table, const FitSettings& settin
   FitOutput out;
   out.result = problem.solve(settings.options);
   out.set_axes("displacement", "m", "lateral_force", "N");
-  out.series.push_back({table.source, displacement.values, lateral.values, lateral.sigma, false});
+  out.series.push_back({data_label(table), displacement.values, lateral.values, lateral.sigma, false});
   const auto fitted = friction_loop_along(
       friction_contact(radius, adhesion, out.result.values[0], out.result.values[1]), config,
       displacement.values);
@@ -139,7 +139,7 @@ FitOutput fit_sinter_replay(const Table& table, const FitSettings& settings) {
   FitOutput out;
   out.result = problem.solve(settings.options);
   out.set_axes("time", "s", "neck_radius", "m");
-  out.series.push_back({table.source, time.values, neck.values, neck.sigma, false});
+  out.series.push_back({data_label(table), time.values, neck.values, neck.sigma, false});
   out.series.push_back({"replay (Eq. 13 through the contact law)", time.values,
                         neck_at(out.result.values[0], out.result.values[1]), {}, true});
   return out;
@@ -195,7 +195,7 @@ FitOutput fit_indent_replay(const Table& table, const FitSettings& settings) {
   FitOutput out;
   out.result = problem.solve(settings.options);
   out.set_axes("displacement", "m", "normal_load", "N");
-  out.series.push_back({table.source, depth.values, load.values, load.sigma, false});
+  out.series.push_back({data_label(table), depth.values, load.values, load.sigma, false});
   out.series.push_back({"replay", depth.values, indent_along(with(out.result.values.data()), depth.values), {}, true});
   return out;
 }

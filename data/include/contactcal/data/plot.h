@@ -12,6 +12,7 @@ struct PlotSeries {
   std::string label;
   std::vector<double> x, y, sigma;  // already in the display units
   bool line = false;
+  int color = 0;  // gnuplot's line type whose colour to take; 0: the next in turn
 };
 
 struct PlotSpec {

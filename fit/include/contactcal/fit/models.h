@@ -13,6 +13,10 @@
 
 namespace contactcal {
 
+// The label of a table's points in plots and curve files: its file name (messages keep the path
+// it was read from).
+std::string data_label(const Table& table);
+
 // One line or point set of a plot.
 struct Series {
   std::string label;

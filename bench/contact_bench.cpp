@@ -23,9 +23,10 @@ ContactModel<double> full_model() {
   return m;
 }
 
-// Geometry, kinematics and all five slots of one sphere-sphere contact, history advanced.
-void BM_FullContactEvaluation(benchmark::State& state) {
-  const auto model = full_model();
+// Geometry, kinematics and all five slots of one sphere-sphere contact, history advanced, by
+// evaluate(g, k, history): one contact step after step.
+template <class Evaluate>
+void one_contact_after_another(benchmark::State& state, Evaluate&& evaluate) {
   ContactState<double> history;
   V ri(0.1e-6, 0.2e-6, 16.99e-6), rj(0, 0, 0);
   const V vi(1e-3, -2e-3, -1e-3), wi(10, -20, 30), vj = V::Zero(), wj(-5, 2, 1);
@@ -33,16 +34,24 @@ void BM_FullContactEvaluation(benchmark::State& state) {
   for (auto _ : state) {
     const auto g = sphere_sphere_geometry<double>(ri, 8.5e-6, 1e-11, rj, 8.5e-6, 1e-11);
     const auto k = contact_kinematics<double>(g, vi, wi, vj, wj);
-    const auto f = model.evaluate(g, k, history, 1e-9);
+    const auto f = evaluate(g, k, history);
     sink += f.force_on_i.x();
     ri.x() += 1e-15;  // keep the compiler from hoisting the evaluation
     benchmark::DoNotOptimize(sink);
   }
 }
+
+// The slots dispatched at run time, as the two-body integrator and the fits have them.
+void BM_FullContactEvaluation(benchmark::State& state) {
+  const auto model = full_model();
+  one_contact_after_another(state, [&](const auto& g, const auto& k, auto& history) {
+    return model.evaluate(g, k, history, 1e-9);
+  });
+}
 BENCHMARK(BM_FullContactEvaluation);
 
-// The first benchmark with the law compiled for its slots (ContactModel::with_fixed_slots) and
-// called out of line as evaluate() is: what the slots' run-time dispatch costs one contact.
+// The law compiled for its slots (ContactModel::with_fixed_slots) and called out of line as
+// evaluate() is: what the slots' run-time dispatch costs one contact.
 template <class Law>
 __attribute__((noinline)) CONTACTCAL_FLATTEN ContactForces<double> evaluate_out_of_line(
     const Law& law, const ContactGeometry<double>& g, const ContactKinematics<double>& k,
@@ -52,18 +61,9 @@ __attribute__((noinline)) CONTACTCAL_FLATTEN ContactForces<double> evaluate_out_
 void BM_FullContactEvaluationFixedSlots(benchmark::State& state) {
   const auto model = full_model();
   model.with_fixed_slots([&](const auto& law) {
-    ContactState<double> history;
-    V ri(0.1e-6, 0.2e-6, 16.99e-6), rj(0, 0, 0);
-    const V vi(1e-3, -2e-3, -1e-3), wi(10, -20, 30), vj = V::Zero(), wj(-5, 2, 1);
-    double sink = 0;
-    for (auto _ : state) {
-      const auto g = sphere_sphere_geometry<double>(ri, 8.5e-6, 1e-11, rj, 8.5e-6, 1e-11);
-      const auto k = contact_kinematics<double>(g, vi, wi, vj, wj);
-      const auto f = evaluate_out_of_line(law, g, k, history, 1e-9);
-      sink += f.force_on_i.x();
-      ri.x() += 1e-15;  // as above
-      benchmark::DoNotOptimize(sink);
-    }
+    one_contact_after_another(state, [&](const auto& g, const auto& k, auto& history) {
+      return evaluate_out_of_line(law, g, k, history, 1e-9);
+    });
   });
 }
 BENCHMARK(BM_FullContactEvaluationFixedSlots);

@@ -795,6 +795,60 @@ TEST(Bed, DamagedRestartFilesAreRefused) {
   std::filesystem::remove_all(dir);
 }
 
+TEST(Bed, RestartFileWithAPairImageThatIsNoBoxSideIsRefusedWithTheShiftFound) {
+  // A file without the checksum (format 3) in which one pair's periodic image shift is half a box
+  // side: the reader names the pair, the shift found and what it expects (docs/errors.md).
+  BedConfig config = small_bed(150);
+  BedRun run(bed_contact(), config, {Stage::deposit});
+  run.bed.insert_random();
+  for (int s = 0; s < 10; ++s) run.bed.step();
+  const std::size_t pairs = run.bed.pairs().size();
+  ASSERT_GT(pairs, 0u);
+  const double box = run.bed.box_side();
+  const auto dir = scratch("pair_image");
+  std::filesystem::create_directories(dir);
+  const auto file = dir / "restart.bin";
+  write_restart(file, run);
+  std::string bytes;
+  {
+    std::ifstream in(file, std::ios::binary);
+    bytes.assign(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>());
+  }
+  bytes.resize(bytes.size() - 8);  // format 3: no checksum
+  bytes[7] = '3';
+  // The shifts are saved as a count and one vector of three doubles a pair, each -L, 0 or L, z 0.
+  const auto is_shift_vector = [&](std::size_t at) {
+    std::uint64_t count = 0;
+    std::memcpy(&count, bytes.data() + at, sizeof count);
+    if (count != pairs || at + 8 + 24 * pairs > bytes.size()) return false;
+    for (std::size_t c = 0; c < 3 * pairs; ++c) {
+      double x = 0.0;
+      std::memcpy(&x, bytes.data() + at + 8 + 8 * c, sizeof x);
+      if (!(x == 0.0 || (c % 3 != 2 && std::abs(x) == box))) return false;
+    }
+    return true;
+  };
+  std::size_t at = 0;
+  while (at + 8 <= bytes.size() && !is_shift_vector(at)) ++at;
+  ASSERT_LT(at + 8, bytes.size()) << "the shifts were not found in the file";
+  const double half = 0.5 * box;
+  std::memcpy(bytes.data() + at + 8, &half, sizeof half);
+  double y = 0.0;  // pair 0's y shift, left as it was
+  std::memcpy(&y, bytes.data() + at + 16, sizeof y);
+  { std::ofstream(file, std::ios::binary) << bytes; }
+  try {
+    read_restart(file);
+    ADD_FAILURE() << "the file was read";
+  } catch (const InputError& e) {
+    EXPECT_EQ(std::string(e.what()),
+              file.string() + ": restart file is inconsistent (pair 0's periodic image shift is (" +
+                  detail::format_number(half) + ", " + detail::format_number(y) +
+                  ", 0) m; expected -L, 0 or L in x and y and 0 "
+                  "in z, with the box side L = " + detail::format_number(box) + " m)");
+  }
+  std::filesystem::remove_all(dir);
+}
+
 TEST(Bed, BedSavedBeforeItsFirstStepRestartsOnTwoThreads) {
   // A restart file written before the first pair list has no per-particle entries (the first
   // step's rebuild makes them); the loaded bed must step as the one it was saved from, bit for

@@ -37,6 +37,12 @@ std::filesystem::path scratch(const std::string& name) {
   return dir;
 }
 
+// The whole content of `file`.
+std::string bytes_of(const std::filesystem::path& file) {
+  std::ifstream in(file, std::ios::binary);
+  return std::string((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+}
+
 BedConfig small_bed(double particles) {
   BedConfig config = testing::with_defaults<BedConfig>();
   config.particles = particles;
@@ -638,10 +644,6 @@ TEST(Bed, CheckpointsKeepOnlyTheLatestRestartAndNeverTheInput) {
 
   // Continued and interrupted before its first step: the restart it would write is its input,
   // which is left as it was (not rewritten) and named as the file to continue from.
-  auto bytes_of = [](const std::filesystem::path& file) {
-    std::ifstream in(file, std::ios::binary);
-    return std::string((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
-  };
   const std::string input_bytes = bytes_of(first.last_restart);
   const auto input_time = std::filesystem::last_write_time(first.last_restart);
   {
@@ -716,11 +718,7 @@ TEST(Bed, RestartFileErrorsNameTheFileAndWhatWasFound) {
   // Of format 3 (no checksum; sessions 14 and 15 wrote it): the same file without its last 8
   // bytes and with the old header is read as before; cut short, it says where.
   write_restart(good, run);
-  std::string bytes;
-  {
-    std::ifstream in(good, std::ios::binary);
-    bytes.assign(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>());
-  }
+  std::string bytes = bytes_of(good);
   std::string old_format = bytes.substr(0, bytes.size() - 8);
   old_format[7] = '3';
   { std::ofstream(bad, std::ios::binary) << old_format; }
@@ -754,11 +752,7 @@ TEST(Bed, DamagedRestartFilesAreRefused) {
   std::filesystem::create_directories(dir);
   const auto good = dir / "good.bin";
   write_restart(good, run);
-  std::string bytes;
-  {
-    std::ifstream in(good, std::ios::binary);
-    bytes.assign(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>());
-  }
+  std::string bytes = bytes_of(good);
   const auto damaged = dir / "damaged.bin";
   const auto outcome = [&](const std::string& content) {
     { std::ofstream(damaged, std::ios::binary) << content; }
@@ -809,11 +803,7 @@ TEST(Bed, RestartFileWithAPairImageThatIsNoBoxSideIsRefusedWithTheShiftFound) {
   std::filesystem::create_directories(dir);
   const auto file = dir / "restart.bin";
   write_restart(file, run);
-  std::string bytes;
-  {
-    std::ifstream in(file, std::ios::binary);
-    bytes.assign(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>());
-  }
+  std::string bytes = bytes_of(file);
   bytes.resize(bytes.size() - 8);  // format 3: no checksum
   bytes[7] = '3';
   // The shifts are saved as a count and one vector of three doubles a pair, each -L, 0 or L, z 0.

@@ -69,9 +69,12 @@ option(CONTACTCAL_AVX2 "Evaluate the bed's pair contacts four at a time with AVX
 # (-mprefer-vector-width=256 -mmove-max=256 -mstore-max=256): with the first two flags alone GCC
 # copied the packs' structs with 512-bit moves, and the gathered-history benchmark ran slower
 # than with AVX2 (23.4..26.5 against 20.6..21.7 ns a contact). Eigen requires -mfma with
-# -mavx512f; -ffp-contract=off still keeps GCC from fusing any product and sum, so every rounding
+# -mavx512f; -ffp-contract=off still keeps GCC from fusing products and sums, so every rounding
 # is the baseline build's (the 150-particle bed's files are byte for byte those of the AVX2 build;
-# tests/pack_test.cpp, PackOptionsRoundTheOneContactLawAsTheBaselineBuild, checks it).
+# tests/pack_test.cpp, PackOptionsRoundTheOneContactLawAsTheBaselineBuild, checks it), with one
+# exception: GCC 12's SLP vectorizer forms multiply-add-subtracts (vfmaddsub) from neighbouring
+# "a + p" and "b - p" regardless, so the laws are written without that shape, and the test
+# Build.BedLoopsHoldNoFusedMultiplyAdd fails on any fused instruction in the bed's library.
 # Checked with every flag, so that a compiler without one (-mmove-max is GCC 12's) leaves it off.
 set(CONTACTCAL_AVX512VL_OPTIONS -mfma -mavx512f -mavx512vl -mavx512dq -mprefer-vector-width=256
     -mmove-max=256 -mstore-max=256)

@@ -17,7 +17,7 @@ TEST(Geometry, SphereSphereOverlapNormalAndRadii) {
   EXPECT_DOUBLE_EQ(g.harmonic_mean_radius, 4.0 / 3.0);
   EXPECT_DOUBLE_EQ(g.effective_mass, 12.0 / 8.0);  // m_i m_j/(m_i + m_j), not m_i m_i
   // Contact point c = r_i - (r_i - delta/2) n.
-  EXPECT_NEAR(g.contact_point.z(), 2.9 - 0.95, 1e-15);
+  EXPECT_NEAR((V(0, 0, 2.9) + g.to_contact_i()).z(), 2.9 - 0.95, 1e-15);
   EXPECT_TRUE(g.to_contact_i().isApprox(V(0, 0, -0.95)));
   EXPECT_TRUE(g.to_contact_j().isApprox(V(0, 0, 1.95)));
   // The levers the kinematics and torques use: c - r_i = -lever_i n, c - r_j = lever_j n, i.e.
@@ -63,7 +63,8 @@ TEST(Kinematics, DecomposesIntoNormalSlidingRollingAndTorsion) {
   EXPECT_TRUE(k.rolling_velocity.isApprox(V(2, 0, 0)));
   // Eq. 3c: v^to = R* (omega_ij . n) n.
   k = contact_kinematics<double>(g, V::Zero(), V(0, 0, 3), V::Zero(), V(0, 0, -1));
-  EXPECT_TRUE(k.torsion_velocity.isApprox(V(0, 0, 2)));
+  EXPECT_DOUBLE_EQ(k.torsion_rate, 2.0);
+  EXPECT_TRUE(k.torsion_velocity(g.normal).isApprox(V(0, 0, 2)));
   EXPECT_NEAR(k.rolling_velocity.norm(), 0.0, 1e-15);
 }
 
@@ -80,7 +81,7 @@ TEST(Kinematics, RigidBodyMotionOfThePairGivesNoRelativeVelocity) {
   EXPECT_NEAR(k1.normal_velocity, k0.normal_velocity, 1e-12);
   EXPECT_LT((k1.sliding_velocity - k0.sliding_velocity).norm(), 1e-12);
   EXPECT_LT((k1.rolling_velocity - k0.rolling_velocity).norm(), 1e-12);
-  EXPECT_LT((k1.torsion_velocity - k0.torsion_velocity).norm(), 1e-12);
+  EXPECT_NEAR(k1.torsion_rate, k0.torsion_rate, 1e-12);
 }
 
 TEST(Kinematics, SpringsFollowTheRotatingNormal) {

@@ -34,12 +34,14 @@ TEST_P(TorqueSaturation, TorsionTorqueSaturatesAtMuLambdaLoadAndOpposesTheTwist)
   const auto g = testing::wall_contact(8.5e-6, 4e-9);
   const double lambda = GetParam() == LengthScale::radius ? 8.5e-6 : std::sqrt(8.5e-6 * 4e-9);
   const double load = 300e-6;
-  ContactState<double> state;
   const V spin(0, 0, -20.0);
+  // The torsion law runs on signed lengths along the normal: rate R* (omega . n), the spring's
+  // length along n.
+  double twist = 0.0;
   V torque;
   for (int i = 0; i < 2000; ++i) {
-    const V v = g.reduced_radius * spin.dot(g.normal) * g.normal;
-    torque = law.torque(g, v, V(v * 1e-6), load, state.torsion_spring);
+    const double rate = g.reduced_radius * spin.dot(g.normal);
+    torque = law.torque(g, rate, rate * 1e-6, load, twist);
   }
   EXPECT_NEAR(torque.norm(), 5.6e-3 * lambda * load, 1e-12 * torque.norm());
   EXPECT_LT(torque.dot(spin), 0.0);

@@ -242,7 +242,12 @@ CONTACTCAL_INLINE ContactForces<T> evaluate_contact(
 
   out.force_on_i = out.normal_force * g.normal;
   out.torque_on_i.setZero();
-  out.torque_on_j.setZero();
+  // The torque on j, negated: summed as i's is and negated at the end (the same bits as
+  // subtracting each term, round to nearest being symmetric). Written as "+= t on i, -= t on j",
+  // GCC 12's SLP vectorizer packs the two into one multiply-add-subtract with the product that
+  // forms t, fused despite -ffp-contract=off, in the builds with AVX-512 (vfmaddsub: it broke the
+  // bed's packed and one-contact loops' equality to the bit; Build.BedLoopsHoldNoFusedMultiplyAdd).
+  Vec3<T> reaction_on_j = Vec3<T>::Zero();
   if (!slot_is_none(sliding)) {
     s.sliding_spring = rotate_into_tangent_plane(s.sliding_spring, g.normal);
     out.sliding_force = with_model(sliding, [&](const auto& m) {
@@ -253,7 +258,7 @@ CONTACTCAL_INLINE ContactForces<T> evaluate_contact(
     // (c - r_i) x f on i and -(c - r_j) x f on j, the levers along n (ContactGeometry).
     const Vec3<T> normal_cross_force = g.normal.cross(out.sliding_force);
     out.torque_on_i = -g.lever_i * normal_cross_force;
-    out.torque_on_j = -g.lever_j * normal_cross_force;
+    reaction_on_j = g.lever_j * normal_cross_force;
   }
   if (!slot_is_none(rolling)) {
     s.rolling_spring = rotate_into_tangent_plane(s.rolling_spring, g.normal);
@@ -262,17 +267,20 @@ CONTACTCAL_INLINE ContactForces<T> evaluate_contact(
                       s.rolling_spring);
     });
     out.torque_on_i += out.rolling_torque;
-    out.torque_on_j -= out.rolling_torque;
+    reaction_on_j += out.rolling_torque;
   }
   if (!slot_is_none(torsion)) {
-    s.torsion_spring = rotate_onto_normal(s.torsion_spring, g.normal);
+    // The torsion spring, velocity and pseudo-force lie along n (Eq. 3c): the law runs on their
+    // signed lengths, without the vectors' products and the square root of the yield.
+    T twist = length_along_normal(s.torsion_spring, g.normal);
     out.torsion_torque = with_model(torsion, [&](const auto& m) {
-      return m.torque(g, k.torsion_velocity, Vec3<T>(moved.torsion_velocity * dt), out.normal_load,
-                      s.torsion_spring);
+      return m.torque(g, k.torsion_rate, T(moved.torsion_rate * dt), out.normal_load, twist);
     });
+    s.torsion_spring = twist * g.normal;
     out.torque_on_i += out.torsion_torque;
-    out.torque_on_j -= out.torsion_torque;
+    reaction_on_j += out.torsion_torque;
   }
+  out.torque_on_j = -reaction_on_j;
 
   // Eq. 13, explicit in time, capped at delta_* (resolve() guarantees a chapter-form plastic law).
   if (!slot_is_none(sinter)) {

@@ -4,9 +4,10 @@
 //  - `normal` is the unit vector from the counterpart j towards particle i
 //    (n = (r_i - r_j) / |r_i - r_j|, or the wall's outward normal);
 //  - `overlap` delta > 0 in contact, < 0 for a gap;
-//  - `contact_point` c = r_i - (r_i - delta/2) n (the chapter's corrected radius r_i - delta/2);
-//  - `to_contact_i()` = c - r_i = -lever_i n, the lever arm of a force acting on i at c (the
-//    chapter's branch vector is its negative), and `to_contact_j()` = c - r_j = lever_j n.
+//  - the contact point c = r_i - (r_i - delta/2) n (the chapter's corrected radius r_i - delta/2)
+//    is r_i + to_contact_i(): `to_contact_i()` = c - r_i = -lever_i n, the lever arm of a force
+//    acting on i at c (the chapter's branch vector is its negative), and `to_contact_j()` =
+//    c - r_j = lever_j n. The laws need only the levers, so c itself is not formed.
 #pragma once
 
 #include <cmath>
@@ -19,7 +20,6 @@ template <class T>
 struct ContactGeometry {
   T overlap{};
   Vec3<T> normal = Vec3<T>::UnitZ().template cast<T>();
-  Vec3<T> contact_point = Vec3<T>::Zero();
   // The lever arms lie along the normal, so their lengths say all: c - r_i = -lever_i n with
   // lever_i = r_i - delta/2, c - r_j = lever_j n with lever_j = r_j - delta/2 (0 for a wall). One
   // cross product with n then serves both bodies in the kinematics and the torques.
@@ -62,7 +62,6 @@ CONTACTCAL_INLINE ContactGeometry<T> sphere_sphere_geometry(const Vec3<T>& centr
   const auto apart = distance > 0.0;
   if (any_lane(apart)) g.normal = choose(apart, Vec3<T>(separation / distance), g.normal);
   const T corrected_radius_i = radius_i - 0.5 * g.overlap;
-  g.contact_point = centre_i - corrected_radius_i * g.normal;
   g.lever_i = corrected_radius_i;
   g.lever_j = radius_j - 0.5 * g.overlap;
   // R* = r_i r_j / (r_i + r_j) and m_ij = m_i m_j / (m_i + m_j), sharing one division.
@@ -84,7 +83,6 @@ CONTACTCAL_INLINE ContactGeometry<T> sphere_wall_geometry(const Vec3<T>& centre_
   g.overlap = radius_i - dot_of(Vec3<T>(centre_i - wall_point), wall_normal);
   g.normal = wall_normal;
   const T corrected_radius_i = radius_i - 0.5 * g.overlap;
-  g.contact_point = centre_i - corrected_radius_i * g.normal;
   g.lever_i = corrected_radius_i;
   g.reduced_radius = radius_i;
   g.harmonic_mean_radius = 2.0 * radius_i;

@@ -12,7 +12,9 @@ struct ContactKinematics {
   T normal_velocity{};
   Vec3<T> sliding_velocity = Vec3<T>::Zero();  // v^l = v - v^n n (Eq. 3a)
   Vec3<T> rolling_velocity = Vec3<T>::Zero();  // v^ro = R* (omega_ij x n) (Eq. 3b)
-  Vec3<T> torsion_velocity = Vec3<T>::Zero();  // v^to = R* (omega_ij . n) n (Eq. 3c)
+  // v^to = R* (omega_ij . n) n (Eq. 3c) lies along n: its signed length R* (omega_ij . n).
+  T torsion_rate{};
+  Vec3<T> torsion_velocity(const Vec3<T>& normal) const { return torsion_rate * normal; }
 };
 
 // Velocities and angular velocities of i and of the counterpart j (a wall: its translation velocity
@@ -35,8 +37,8 @@ CONTACTCAL_INLINE ContactKinematics<T> contact_kinematics(const ContactGeometry<
   const Vec3<T> relative_spin = spin_i - spin_j;
   // Eq. 3b, with r the reduced radius R* (Luding 2008)
   k.rolling_velocity = g.reduced_radius * relative_spin.cross(g.normal);
-  // Eq. 3c
-  k.torsion_velocity = g.reduced_radius * dot_of(relative_spin, g.normal) * g.normal;
+  // Eq. 3c, as the signed length along n
+  k.torsion_rate = g.reduced_radius * dot_of(relative_spin, g.normal);
   return k;
 }
 
@@ -70,27 +72,33 @@ CONTACTCAL_INLINE Vec3<T> rotate_into_tangent_plane(const Vec3<T>& spring, const
                 spring);
 }
 
-// Keeps a torsion spring parallel to the current normal, with its signed length unchanged. Its
-// length |s| = |s.n| sqrt(1 + p), p = |s_perp|^2 / (s.n)^2 with s_perp = s - (s.n) n, by the
-// series 1 + p/2 - p^2/8 for p < 1e-6 (as above). p is taken from the perpendicular part itself:
-// as (|s|^2 - (s.n)^2) / (s.n)^2 it would be the difference of two nearly equal squares, all
-// rounding noise (~1e-16) at the turns of one step, and never small enough for the shortcut.
+// The signed length of a torsion spring turned onto the current normal, its length unchanged: the
+// spring becomes length_along_normal(s, n) n. Its length |s| = |s.n| sqrt(1 + p),
+// p = |s_perp|^2 / (s.n)^2 with s_perp = s - (s.n) n, by the series 1 + p/2 - p^2/8 for p < 1e-6
+// (as above). p is taken from the perpendicular part itself: as (|s|^2 - (s.n)^2) / (s.n)^2 it
+// would be the difference of two nearly equal squares, all rounding noise (~1e-16) at the turns
+// of one step, and never small enough for the shortcut.
 template <class T>
-CONTACTCAL_INLINE Vec3<T> rotate_onto_normal(const Vec3<T>& spring, const Vec3<T>& normal) {
+CONTACTCAL_INLINE T length_along_normal(const Vec3<T>& spring, const Vec3<T>& normal) {
   const T along = dot_of(spring, normal);
   const T along_squared = along * along;
   const T perpendicular_squared = squared_norm_of(Vec3<T>(spring - along * normal));
   // p < 1e-16: the series factor rounds to exactly 1 (as in rotate_into_tangent_plane).
   if constexpr (is_plain_value<T>)
-    if (all_lanes(along != 0.0 && perpendicular_squared < 1e-16 * along_squared))
-      return along * normal;
+    if (all_lanes(along != 0.0 && perpendicular_squared < 1e-16 * along_squared)) return along;
   const T p = perpendicular_squared / along_squared;
   const auto small_turn = along != 0.0 && p < 1e-6;
-  const Vec3<T> series = (along * (1.0 + p * (0.5 - 0.125 * p))) * normal;
+  const T series = along * (1.0 + p * (0.5 - 0.125 * p));
   if (all_lanes(small_turn)) return series;
   const T length = safe_norm(spring);
   const T signed_length = choose(along < 0.0, T(-length), length);
-  return choose(small_turn, series, Vec3<T>(signed_length * normal));
+  return choose(small_turn, series, signed_length);
+}
+
+// Keeps a torsion spring parallel to the current normal, with its signed length unchanged.
+template <class T>
+CONTACTCAL_INLINE Vec3<T> rotate_onto_normal(const Vec3<T>& spring, const Vec3<T>& normal) {
+  return length_along_normal(spring, normal) * normal;
 }
 
 }  // namespace contactcal

@@ -2,13 +2,15 @@
 // (chapter Eq. 10a), turned into torques by a length lambda (Eq. 10b), each with its own yield
 // |M| <= mu lambda (f^n + f_a) (Eq. 11b).
 //
-// Torque on i: rolling M^ro = lambda^ro n x f^ro, torsion M^to = lambda^to f^to; the counterpart
-// receives the opposite couple. The chapter writes M^ro = (lambda/r) b x f^ro with the branch
+// Torque on i: rolling M^ro = lambda^ro n x f^ro, torsion M^to = lambda^to f^to n with f^to the
+// signed length of the torsion pseudo-force along n (spring, velocity and force of the torsion all
+// lie along n, Eq. 3c); the counterpart receives the opposite couple. The chapter writes M^ro = (lambda/r) b x f^ro with the branch
 // vector b, |b| = r; the unit-normal form used here makes Eq. 11b hold exactly for any radius.
 #pragma once
 
 #include <array>
 #include <string_view>
+#include <type_traits>
 
 #include "contactcal/contact/sliding.h"
 
@@ -33,8 +35,8 @@ struct NoTorque {
   static constexpr std::string_view model_name = "none";
   template <class Self, class V>
   static void visit(Self&, V&&) {}
-  Vec3<T> torque(const ContactGeometry<T>&, const Vec3<T>&, const Vec3<T>&, const T&,
-                 Vec3<T>&) const {
+  template <class V>
+  Vec3<T> torque(const ContactGeometry<T>&, const V&, const V&, const T&, V&) const {
     return Vec3<T>::Zero();
   }
 };
@@ -71,19 +73,23 @@ struct LinearTorque {
             self.lambda);
   }
 
+  // Rolling: vectors in the tangent plane. Torsion: the signed lengths along the normal of the
+  // spring, velocity and pseudo-force (Eq. 3c), which all lie along it.
+  using Displacement = std::conditional_t<IsTorsion, T, Vec3<T>>;
+
   // The torque on i [N m]; advances `spring` by the step's `increment` (Eq. 5) with the yield of
   // Eq. 11b; the dashpot sees `velocity`.
-  Vec3<T> torque(const ContactGeometry<T>& g, const Vec3<T>& velocity, const Vec3<T>& increment,
-                 const T& normal_load, Vec3<T>& spring) const {
+  Vec3<T> torque(const ContactGeometry<T>& g, const Displacement& velocity,
+                 const Displacement& increment, const T& normal_load, Displacement& spring) const {
     const T arm = torque_length(lambda, g);
     // Eq. 11b: |M| <= mu lambda (f^n + f_a)  <=>  |f| <= mu (f^n + f_a).
     MaskOf<T> yielded = false;
-    const Vec3<T> pseudo_force =
+    const Displacement pseudo_force =
         spring_dashpot_with_yield(stiffness, damping, T(mu * normal_load), velocity, increment, spring,
                                   yielded);
     // Eq. 10b
     if constexpr (IsTorsion)
-      return arm * pseudo_force;
+      return Vec3<T>((arm * pseudo_force) * g.normal);
     else
       return arm * g.normal.cross(pseudo_force);
   }

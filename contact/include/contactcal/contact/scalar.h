@@ -115,6 +115,35 @@ CONTACTCAL_INLINE T squared_norm_of(const Vec3<T>& v) {
   return dot_of(v, v);
 }
 
+// The squared magnitude and the magnitude of a spring-dashpot force that is a vector (sliding,
+// rolling) or a signed length along the normal (torsion): one yield law serves both
+// (spring_dashpot_with_yield), and along a line the magnitude is |x|, no square root.
+template <class T>
+CONTACTCAL_INLINE T squared_magnitude(const Vec3<T>& v) {
+  return squared_norm_of(v);
+}
+template <class T>
+CONTACTCAL_INLINE T squared_magnitude(const T& x) {
+  return x * x;
+}
+template <class T>
+CONTACTCAL_INLINE T magnitude_from_square(const Vec3<T>&, const T& squared) {
+  using std::sqrt;
+  return sqrt(squared);
+}
+template <class T>
+CONTACTCAL_INLINE T magnitude_from_square(const T& x, const T&) {
+  return max_of(x, T(-x));
+}
+// Zero of a vector or of a scalar.
+template <class V>
+CONTACTCAL_INLINE V zero_of() {
+  if constexpr (std::is_base_of_v<Eigen::MatrixBase<V>, V>)
+    return V::Zero();
+  else
+    return V(0.0);
+}
+
 // |v| that stays differentiable at v = 0 (returns 0 there instead of the NaN derivative of sqrt).
 template <class T>
 CONTACTCAL_INLINE T safe_norm(const Vec3<T>& v) {

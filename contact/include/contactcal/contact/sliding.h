@@ -20,32 +20,31 @@ namespace contactcal {
 // advanced by the step's relative displacement `increment` (v^l dt at the step's midpoint), the
 // trial force -k xi - gamma v^l is cut to the yield limit, and the spring is then set to what the
 // cut force implies, xi = -(f + gamma v^l) / k. The dashpot sees `velocity`, the velocity at the
-// end of the step.
-template <class T>
-CONTACTCAL_INLINE Vec3<T> spring_dashpot_with_yield(const T& stiffness, const T& damping,
-                                                     const T& limit, const Vec3<T>& velocity,
-                                                     const Vec3<T>& increment, Vec3<T>& spring,
-                                                     MaskOf<T>& yielded) {
+// end of the step. V is Vec3<T> for the sliding and rolling springs, or T for the torsion spring,
+// whose force, spring and velocity all lie along the normal (their signed lengths).
+template <class T, class V>
+CONTACTCAL_INLINE V spring_dashpot_with_yield(const T& stiffness, const T& damping, const T& limit,
+                                              const V& velocity, const V& increment, V& spring,
+                                              MaskOf<T>& yielded) {
   spring += increment;
-  Vec3<T> force = -stiffness * spring - damping * velocity;
+  V force = -stiffness * spring - damping * velocity;
   // Compare squares first: the square root is only needed when the contact yields.
-  const T magnitude_squared = squared_norm_of(force);
+  const T magnitude_squared = squared_magnitude(force);
   // A local copy: `yielded` lives in the history, which Eigen's packet stores may alias.
   const MaskOf<T> yields = magnitude_squared > limit * limit;
   yielded = yields;
   if (!any_lane(yields)) return force;
-  using std::sqrt;
-  const T magnitude = sqrt(magnitude_squared);
+  const T magnitude = magnitude_from_square(force, magnitude_squared);
   // With s = limit / |f|: f' = s f and xi' = -(f' + gamma v) / k = s xi - (1 - s) (gamma / k) v.
   // gamma / k depends on the parameters alone: a force loop computes it once, and the chain from
   // the spring to the cut force has one square root and one division.
   const T scale = limit / magnitude;
-  Vec3<T> cut_spring = scale * spring - ((1.0 - scale) * (damping / stiffness)) * velocity;
+  V cut_spring = scale * spring - ((1.0 - scale) * (damping / stiffness)) * velocity;
   const auto stiff = stiffness > 0.0;
   // Without a spring (k = 0) the force is the cut dashpot alone and the spring stays at zero.
-  if (!all_lanes(stiff)) cut_spring = choose(stiff, cut_spring, Vec3<T>(Vec3<T>::Zero()));
+  if (!all_lanes(stiff)) cut_spring = choose(stiff, cut_spring, zero_of<V>());
   spring = choose(yields, cut_spring, spring);
-  return choose(yields, Vec3<T>(scale * force), force);
+  return choose(yields, V(scale * force), force);
 }
 
 // Frictionless contact: no lateral force.

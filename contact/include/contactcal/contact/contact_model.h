@@ -243,7 +243,8 @@ CONTACTCAL_INLINE ContactForces<T> evaluate_contact(
   out.force_on_i = out.normal_force * g.normal;
   out.torque_on_i.setZero();
   // The torque on j, negated: summed as i's is and negated at the end (the same bits as
-  // subtracting each term, round to nearest being symmetric). Written as "+= t on i, -= t on j",
+  // subtracting each term, round to nearest being symmetric, but for the sign of a zero torque).
+  // Written as "+= t on i, -= t on j",
   // GCC 12's SLP vectorizer packs the two into one multiply-add-subtract with the product that
   // forms t, fused despite -ffp-contract=off, in the builds with AVX-512 (vfmaddsub: it broke the
   // bed's packed and one-contact loops' equality to the bit; Build.BedLoopsHoldNoFusedMultiplyAdd).

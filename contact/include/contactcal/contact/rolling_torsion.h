@@ -3,9 +3,10 @@
 // |M| <= mu lambda (f^n + f_a) (Eq. 11b).
 //
 // Torque on i: rolling M^ro = lambda^ro n x f^ro, torsion M^to = lambda^to f^to n with f^to the
-// signed length of the torsion pseudo-force along n (spring, velocity and force of the torsion all
-// lie along n, Eq. 3c); the counterpart receives the opposite couple. The chapter writes M^ro = (lambda/r) b x f^ro with the branch
-// vector b, |b| = r; the unit-normal form used here makes Eq. 11b hold exactly for any radius.
+// signed length of the torsion pseudo-force along n (the torsion's spring, velocity and force all
+// lie along n, Eq. 3c); the counterpart receives the opposite couple. The chapter writes
+// M^ro = (lambda/r) b x f^ro with the branch vector b, |b| = r; the unit-normal form used here
+// makes Eq. 11b hold exactly for any radius.
 #pragma once
 
 #include <array>

@@ -74,7 +74,7 @@ option(CONTACTCAL_AVX2 "Evaluate the bed's pair contacts four at a time with AVX
 # tests/pack_test.cpp, PackOptionsRoundTheOneContactLawAsTheBaselineBuild, checks it), with one
 # exception: GCC 12's SLP vectorizer forms multiply-add-subtracts (vfmaddsub) from neighbouring
 # "a + p" and "b - p" regardless, so the laws are written without that shape, and the test
-# Build.BedLoopsHoldNoFusedMultiplyAdd fails on any fused instruction in the bed's library.
+# Build.PackedObjectsHoldNoFusedMultiplyAdd fails on any fused instruction in their objects.
 # Checked with every flag, so that a compiler without one (-mmove-max is GCC 12's) leaves it off.
 set(CONTACTCAL_AVX512VL_OPTIONS -mfma -mavx512f -mavx512vl -mavx512dq -mprefer-vector-width=256
     -mmove-max=256 -mstore-max=256)

@@ -72,11 +72,13 @@ contactcal_test(bed_test COST 70)
 target_include_directories(bed_test PRIVATE ${CMAKE_SOURCE_DIR}/dem/src)
 contactcal_test(error_catalogue_test)
 add_dependencies(error_catalogue_test calibrate)
-# The bed's loops, compiled with the packs' options, round as the baseline build only without fused
-# multiply-adds (tests/no_fused_multiply_add.sh says which GCC forms anyway). 0 of them expected;
-# Bed.PackedPairLoopGivesTheOneContactLoopsBed failed by 1.7e-19 m when two had crept in.
+# The code compiled with the packs' options (the bed's library, pack_test's object) rounds as the
+# baseline build only without fused multiply-adds, which GCC 12 forms despite -ffp-contract=off
+# (tests/no_fused_multiply_add.sh). 0 of them expected: Bed.PackedPairLoopGivesTheOneContactLoopsBed
+# failed by 1.7e-19 m when two had crept into the bed, and pack_test's own comparisons were blind
+# to 24 in the kinematics, which both of their sides computed in that object.
 if(CMAKE_OBJDUMP)
-  add_test(NAME Build.BedLoopsHoldNoFusedMultiplyAdd
+  add_test(NAME Build.PackedObjectsHoldNoFusedMultiplyAdd
            COMMAND ${CMAKE_SOURCE_DIR}/tests/no_fused_multiply_add.sh ${CMAKE_OBJDUMP}
-                   $<TARGET_FILE:contactcal_dem>)
+                   $<TARGET_FILE:contactcal_dem> $<TARGET_OBJECTS:pack_test>)
 endif()

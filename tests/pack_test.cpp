@@ -161,6 +161,9 @@ TEST(Pack, FullChapterLawOnFourLanesEqualsItOneContactAtATime) {
 // would not give the baseline build's numbers: -ffp-contract=off must keep every product and sum
 // apart, and nothing in Eigen may fuse them. (Compiled with -ffp-contract=fast, GCC fused 1639
 // products and sums in this file, and the test failed at step 276 of the first lane: checked.)
+// Both sides take the geometry and kinematics computed in this file, so their rounding is not
+// compared here: Build.PackedObjectsHoldNoFusedMultiplyAdd checks that this object fuses nothing
+// (GCC 12 had fused 24 multiply-add-subtracts into the kinematics despite -ffp-contract=off).
 // In a build without pack options (the sanitizers') it compares the baseline with itself at -O1.
 TEST(Pack, PackOptionsRoundTheOneContactLawAsTheBaselineBuild) {
   const Motion motion;

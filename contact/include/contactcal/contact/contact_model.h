@@ -244,10 +244,10 @@ CONTACTCAL_INLINE ContactForces<T> evaluate_contact(
   out.torque_on_i.setZero();
   // The torque on j, negated: summed as i's is and negated at the end (the same bits as
   // subtracting each term, round to nearest being symmetric, but for the sign of a zero torque).
-  // Written as "+= t on i, -= t on j",
-  // GCC 12's SLP vectorizer packs the two into one multiply-add-subtract with the product that
-  // forms t, fused despite -ffp-contract=off, in the builds with AVX-512 (vfmaddsub: it broke the
-  // bed's packed and one-contact loops' equality to the bit; Build.BedLoopsHoldNoFusedMultiplyAdd).
+  // Written as "+= t on i, -= t on j", GCC 12's SLP vectorizer packs the two into one
+  // multiply-add-subtract with the product that forms t, fused despite -ffp-contract=off, in the
+  // builds with AVX-512 (vfmaddsub: it broke the bed's packed and one-contact loops' equality to
+  // the bit; Build.PackedObjectsHoldNoFusedMultiplyAdd).
   Vec3<T> reaction_on_j = Vec3<T>::Zero();
   if (!slot_is_none(sliding)) {
     s.sliding_spring = rotate_into_tangent_plane(s.sliding_spring, g.normal);

@@ -10,10 +10,13 @@ struct ContactKinematics {
   // v^n = v . n (Eq. 2): positive when the surfaces separate, so d(delta)/dt = -v^n. The chapter
   // prints d(delta)/dt = v^n (Eq. 4), which contradicts its own dashpot sign in Eq. 6.
   T normal_velocity{};
+  // v^to = R* (omega_ij . n) n (Eq. 3c) lies along n: its signed length R* (omega_ij . n). Not
+  // stored next to the rolling velocity's z: GCC 12's SLP paired the two stores, a difference of
+  // products beside a sum of products, into a fused vfmaddsub despite -ffp-contract=off
+  // (Build.PackedObjectsHoldNoFusedMultiplyAdd).
+  T torsion_rate{};
   Vec3<T> sliding_velocity = Vec3<T>::Zero();  // v^l = v - v^n n (Eq. 3a)
   Vec3<T> rolling_velocity = Vec3<T>::Zero();  // v^ro = R* (omega_ij x n) (Eq. 3b)
-  // v^to = R* (omega_ij . n) n (Eq. 3c) lies along n: its signed length R* (omega_ij . n).
-  T torsion_rate{};
   Vec3<T> torsion_velocity(const Vec3<T>& normal) const { return torsion_rate * normal; }
 };
 

@@ -903,6 +903,46 @@ TEST(Bed, PairSlotsInvertTheEntriesAndRefuseDamagedOnes) {
   }
 }
 
+TEST(Bed, PairOwnersFollowTheShareBoundariesAsTheyMove) {
+  // PairList::owner decides whether a thread adds a pair's force to a particle's totals directly
+  // (one share holds all its pairs) or stores it for the drift's sum (two shares hold some).
+  // update_owners recomputes only the particles of the pairs a boundary moved over; after each
+  // of 400 random moves of two boundaries (by up to 3 pairs, as adjust_pair_shares moves them,
+  // or anywhere) every particle's owner must be what its pairs give, counted pair by pair.
+  Bed bed = periodic_gas(300, 1, {});
+  bed.step();
+  PairList pairs = bed.pairs();
+  const std::size_t count = pairs.size(), particles = pairs.span.size();
+  ASSERT_GT(count, 50u);
+  std::mt19937 random(7);
+  std::vector<std::size_t> bounds{0, count / 3, 2 * count / 3, count};
+  std::size_t shared_seen = 0;
+  for (int move = 0; move < 400; ++move) {
+    for (std::size_t t = 1; t <= 2; ++t) {
+      const std::size_t low = bounds[t - 1], high = bounds[t + 1];
+      if (move % 5 == 4)
+        bounds[t] = low + random() % (high - low + 1);
+      else
+        bounds[t] = std::clamp<std::size_t>(bounds[t] + random() % 7, low + 3, high + 3) - 3;
+    }
+    pairs.update_owners(bounds);
+    std::vector<int> share_of(particles, -1);  // -1: no pair yet, -2: two shares
+    for (std::size_t k = 0; k < count; ++k) {
+      const int t = k < bounds[1] ? 0 : k < bounds[2] ? 1 : 2;
+      for (const std::uint32_t p : {pairs.i[k], pairs.j[k]})
+        share_of[p] = share_of[p] == -1 || share_of[p] == t ? t : -2;
+    }
+    for (std::size_t p = 0; p < particles; ++p) {
+      const PairList::Owner expected = share_of[p] == -1   ? PairList::kNoPairs
+                                       : share_of[p] == -2 ? PairList::kSharedByTwo
+                                                           : static_cast<PairList::Owner>(share_of[p]);
+      ASSERT_EQ(pairs.owner[p], expected) << "particle " << p << " after move " << move;
+      shared_seen += expected == PairList::kSharedByTwo;
+    }
+  }
+  EXPECT_GT(shared_seen, 400u) << "no particle across a boundary: the test would prove little";
+}
+
 TEST(Bed, NeckCurveChangesByUnderTwoPercentWithTheMassScale) {
   // The mass scale slows the dynamics (t_c ~ sqrt(m)), not the sintering: the same packing
   // sintered at mass_scale 1e11 and 4e11 (t_c twice as long) must give nearly the same mean neck

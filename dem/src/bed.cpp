@@ -48,12 +48,11 @@ std::size_t share_of(int thread, int threads, std::size_t count) {
 // the sides stored for it summed onto its totals in entry order (which is pair order) where its
 // pairs lay in two threads' shares, then velocity Verlet's closing half kick.
 struct OpenStep {
-  const PairList::Span* span;
+  const PairList::Owner* owner;  // PairList::owner, for the shares of the open step
   const std::uint32_t* first_entry;
   const std::uint32_t* entries;
   const PairList::Load* loads;
   const std::uint8_t* engaged;
-  const std::size_t* bounds;  // the shares' boundaries, shares + 1 of them
   int shares;
   double half_kick;  // [s] 0: the sums only
 };
@@ -63,10 +62,7 @@ struct OpenStep {
 // contact contributes zero anyway). Returns whether it added any.
 CONTACTCAL_INLINE bool add_stored_sides(const OpenStep& o, std::size_t p, Vec3<double>& force,
                                         Vec3<double>& torque) {
-  bool shared = false;
-  for (int t = 1; t < o.shares; ++t)
-    shared = shared || (o.span[p].first < o.bounds[t] && o.bounds[t] <= o.span[p].last);
-  if (!shared) return false;
+  if (o.shares < 2 || o.owner[p] != PairList::kSharedByTwo) return false;
   for (std::uint32_t e = o.first_entry[p]; e < o.first_entry[p + 1]; ++e) {
     if (!o.engaged[o.entries[e] / 2]) continue;
     force += o.loads[e].force;
@@ -85,10 +81,11 @@ CONTACTCAL_INLINE bool closing_kick(const OpenStep& o, std::size_t p, const Vec3
   return std::isfinite(velocity[p].squaredNorm());
 }
 
-// The open step of `pairs` whose shares had the boundaries `bounds`.
+// The open step of `pairs` whose shares had the boundaries `bounds`: compute_forces brought the
+// pairs' owners to them (PairList::update_owners) when it left the step open.
 OpenStep open_step(const PairList& pairs, const std::vector<std::size_t>& bounds, double half_kick) {
-  return {pairs.span.data(),    pairs.first_entry.data(), pairs.entries.data(),
-          pairs.load.data(),    pairs.engaged.data(),     bounds.data(),
+  return {pairs.owner.data(),   pairs.first_entry.data(), pairs.entries.data(),
+          pairs.load.data(),    pairs.engaged.data(),
           static_cast<int>(bounds.size()) - 1, half_kick};
 }
 
@@ -464,7 +461,35 @@ bool PairList::index_slots() {
     if (first_entry[p] < first_entry[p + 1])
       span[p] = {entries[first_entry[p]] / 2, entries[first_entry[p + 1] - 1] / 2};
   }
+  owner_bounds.clear();  // the spans changed
   return true;
+}
+
+void PairList::update_owners(const std::vector<std::size_t>& bounds) {
+  const std::size_t particles = span.size();
+  const auto owner_of = [&](std::size_t p) -> Owner {
+    const Span s = span[p];
+    if (s.first > s.last) return kNoPairs;
+    // The share of p's first pair: bounds[t] <= first < bounds[t + 1].
+    const auto t = static_cast<std::size_t>(
+        std::upper_bound(bounds.begin() + 1, bounds.end() - 1, std::size_t{s.first}) -
+        bounds.begin() - 1);
+    return s.last < bounds[t + 1] ? static_cast<Owner>(t) : kSharedByTwo;
+  };
+  if (owner_bounds.size() != bounds.size() || owner.size() != particles) {
+    owner.resize(particles);
+    for (std::size_t p = 0; p < particles; ++p) owner[p] = owner_of(p);
+  } else {
+    // A particle's owner changes only if its first or its last pair lies between a boundary's
+    // old and new place: it is one of those pairs' particles.
+    for (std::size_t t = 1; t + 1 < bounds.size(); ++t)
+      for (std::size_t k = std::min(owner_bounds[t], bounds[t]);
+           k < std::max(owner_bounds[t], bounds[t]); ++k) {
+        owner[i[k]] = owner_of(i[k]);
+        owner[j[k]] = owner_of(j[k]);
+      }
+  }
+  owner_bounds = bounds;
 }
 
 bool Bed::pairs_valid() const {
@@ -726,6 +751,7 @@ void Bed::compute_forces(double history_dt, bool pairs_up_to_date, bool hot_pack
   pair_busy_.assign(static_cast<std::size_t>(threads_), 0.0);
   const BodyLoads body_loads = body_loads_for(history_dt);
   [[maybe_unused]] const bool packs = pairs_in_packs_ = pair_loop_takes_packs();
+  pairs_.update_owners(pair_share);
 #pragma omp parallel num_threads(threads_)
   {
     const double region_start = omp_get_wtime();
@@ -739,6 +765,14 @@ void Bed::compute_forces(double history_dt, bool pairs_up_to_date, bool hot_pack
     const auto boundary = [&](int t) {
       return balanced ? pair_share[static_cast<std::size_t>(t)] : share_of(t, threads, pair_count);
     };
+    if (!balanced) {
+#pragma omp single
+      {
+        std::vector<std::size_t> equal(static_cast<std::size_t>(threads) + 1);
+        for (int t = 0; t <= threads; ++t) equal[static_cast<std::size_t>(t)] = boundary(t);
+        pairs_.update_owners(equal);
+      }
+    }
     if (!hot_packed) {
 #pragma omp for schedule(static)
       for (std::size_t p = 0; p < n; ++p) pack_hot(p);
@@ -768,7 +802,6 @@ void Bed::compute_forces(double history_dt, bool pairs_up_to_date, bool hot_pack
       // or a byte (types that may alias anything).
       Vec3<double>* const total_force = P.force.data();
       Vec3<double>* const total_torque = P.torque.data();
-      const PairList::Span* const span = pairs_.span.data();
       PairList::Load* const loads = pairs_.load.data();
       std::uint8_t* const engaged = pairs_.engaged.data();
       const HotBody* const hot = hot_.data();
@@ -811,9 +844,9 @@ void Bed::compute_forces(double history_dt, bool pairs_up_to_date, bool hot_pack
       const std::size_t begin = boundary(thread), end = boundary(thread + 1);
       // Whether all of p's pairs are in this share: then no other thread touches p's totals.
       const bool whole_list = begin == 0 && end == pair_count;
-      const auto own = [&](std::uint32_t p) {
-        return whole_list || (span[p].first >= begin && span[p].last < end);
-      };
+      const PairList::Owner* const owner = pairs_.owner.data();
+      const auto share = static_cast<PairList::Owner>(thread);
+      const auto own = [&](std::uint32_t p) { return whole_list || owner[p] == share; };
       // Pair k's force on i and torques, in pair order onto each total, or stored for the last
       // pass: the same sums either way. Field by field: written as Load{...} temporaries, session
       // 13's pair loop took 100 M more instructions (callgrind, docs/performance.md).

@@ -280,10 +280,23 @@ struct PairList {
   std::vector<std::uint8_t> engaged;
   // Per particle, the pairs it belongs to in pair order: entry = 2 * pair + (1 if it is j).
   std::vector<std::uint32_t> first_entry, entries;
+  // Per particle, the thread share that holds all its pairs for the share boundaries
+  // `owner_bounds` (share t: pairs owner_bounds[t] .. owner_bounds[t + 1] - 1), kSharedByTwo if
+  // two shares hold some, kNoPairs if it has none. One load where the span test against the
+  // boundaries took four and two compares for each side of each pair (callgrind, 2178 bed on two
+  // threads: 25 instructions a pair against 6 on one thread, and 20 a particle in the drift).
+  using Owner = std::uint16_t;
+  static constexpr Owner kSharedByTwo = 0xffff, kNoPairs = 0xfffe;
+  std::vector<Owner> owner;
+  std::vector<std::size_t> owner_bounds;  // empty: `owner` not computed for this list
   std::size_t size() const { return i.size(); }
   // Fills `slot` and `span` from `entries`; false if entries and first_entry do not list each
   // side of each pair exactly once, in pair order per particle (a damaged restart file).
   bool index_slots();
+  // Brings `owner` to the boundaries `bounds` (ascending, from 0 to size(), at most kNoPairs
+  // shares): only the particles of the pairs a boundary moved over, unless the list or the
+  // number of shares changed.
+  void update_owners(const std::vector<std::size_t>& bounds);
 };
 
 // A particle's contacts with the indenter: one history per particle, and the force and torque

@@ -11,6 +11,7 @@
 #include <random>
 #include <thread>
 
+#include <omp.h>
 #include <unistd.h>
 
 #include "contactcal/data/parameter_file.h"
@@ -182,6 +183,31 @@ TEST(Bed, OneAndTwoThreadsGiveTheSameBed) {
       ASSERT_EQ(one.particles().position[p], two.particles().position[p]) << "particle " << p;
       ASSERT_EQ(one.particles().spin[p], two.particles().spin[p]) << "particle " << p;
     }
+  }
+}
+
+TEST(Bed, FewerThreadsThanAskedForGiveTheSameBed) {
+  // Called from inside another parallel region, the bed's regions get one thread where it asked
+  // for two (nested regions are off): its first thread then takes the whole pair list, and the
+  // step it leaves open has one share, whatever the pair owners (PairList::owner) held for the
+  // two it asked for. Back on two threads, the owners are those of its own shares again. The bed
+  // must stay the one-thread bed to the bit through both switches.
+  ASSERT_EQ(omp_get_max_active_levels(), 1) << "nested regions would get threads: nothing tested";
+  Bed one = periodic_gas(300, 1, kWithTorques), two = periodic_gas(300, 2, kWithTorques);
+  for (int s = 0; s < 1500; ++s) {
+    one.step();
+    if (s % 500 < 250) {
+#pragma omp parallel num_threads(2)
+#pragma omp single
+      two.step();
+    } else {
+      two.step();
+    }
+  }
+  EXPECT_GT(two.rebuilds(), 2u) << "no pair-list rebuild crossed: the test would prove little";
+  for (std::size_t p = 0; p < one.particles().size(); ++p) {
+    ASSERT_EQ(one.particles().position[p], two.particles().position[p]) << "particle " << p;
+    ASSERT_EQ(one.particles().spin[p], two.particles().spin[p]) << "particle " << p;
   }
 }
 

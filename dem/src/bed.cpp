@@ -757,22 +757,16 @@ void Bed::compute_forces(double history_dt, bool pairs_up_to_date, bool hot_pack
     const double region_start = omp_get_wtime();
     const int thread = omp_get_thread_num(), threads = omp_get_num_threads();
     if (thread == 0) region_threads = threads;
-    // The pair loop's shares: balanced (balance_pair_shares), or equal if the run-time gave
-    // another number of threads. Where a share holds all of a particle's pairs, its thread adds
-    // their forces to the particle's totals directly; where two shares hold some, both store
-    // those sides (PairList::load) and the next drift sums them (close_step).
+    // The pair loop's shares: balanced (balance_pair_shares). Where a share holds all of a
+    // particle's pairs (PairList::owner), its thread adds their forces to the particle's totals
+    // directly; where two shares hold some, both store those sides (PairList::load) and the next
+    // drift sums them (close_step). If the run-time gave another number of threads than asked
+    // (a nested region, a thread limit), the first thread takes the whole list, for which the
+    // owners are not needed.
     const bool balanced = pair_share.size() == static_cast<std::size_t>(threads) + 1;
     const auto boundary = [&](int t) {
-      return balanced ? pair_share[static_cast<std::size_t>(t)] : share_of(t, threads, pair_count);
+      return balanced ? pair_share[static_cast<std::size_t>(t)] : t == 0 ? 0 : pair_count;
     };
-    if (!balanced) {
-#pragma omp single
-      {
-        std::vector<std::size_t> equal(static_cast<std::size_t>(threads) + 1);
-        for (int t = 0; t <= threads; ++t) equal[static_cast<std::size_t>(t)] = boundary(t);
-        pairs_.update_owners(equal);
-      }
-    }
     if (!hot_packed) {
 #pragma omp for schedule(static)
       for (std::size_t p = 0; p < n; ++p) pack_hot(p);
@@ -979,11 +973,10 @@ void Bed::compute_forces(double history_dt, bool pairs_up_to_date, bool hot_pack
   }
   // The totals of the particles whose pairs two threads shared are summed, and velocity Verlet's
   // closing half kick given, by the next step's drift or by close_step (the step is left open).
-  const bool balanced = pair_share.size() == static_cast<std::size_t>(region_threads) + 1;
-  open_pair_bounds_.resize(static_cast<std::size_t>(region_threads) + 1);
-  for (int t = 0; t <= region_threads; ++t)
-    open_pair_bounds_[static_cast<std::size_t>(t)] =
-        balanced ? pair_share[static_cast<std::size_t>(t)] : share_of(t, region_threads, pair_count);
+  if (pair_share.size() == static_cast<std::size_t>(region_threads) + 1)
+    open_pair_bounds_ = pair_share;
+  else
+    open_pair_bounds_ = {0, pair_count};  // one share: the first thread took the whole list
   step_open_ = true;
   open_half_kick_ = half_kick;
   forces_ready_ = true;

@@ -933,8 +933,9 @@ TEST(Bed, PairOwnersFollowTheShareBoundariesAsTheyMove) {
   // PairList::owner decides whether a thread adds a pair's force to a particle's totals directly
   // (one share holds all its pairs) or stores it for the drift's sum (two shares hold some).
   // update_owners recomputes only the particles of the pairs a boundary moved over; after each
-  // of 400 random moves of two boundaries (by up to 3 pairs, as adjust_pair_shares moves them,
-  // or anywhere) every particle's owner must be what its pairs give, counted pair by pair.
+  // of 400 random moves of two boundaries (four in five by up to 3 pairs either way, the fifth
+  // anywhere between its neighbours, a harder case than adjust_pair_shares' moves of up to 1% of
+  // the pairs a step) every particle's owner must be what its pairs give, counted pair by pair.
   Bed bed = periodic_gas(300, 1, {});
   bed.step();
   PairList pairs = bed.pairs();

@@ -203,12 +203,17 @@ CONTACTCAL_INLINE PackedBodies packed_bodies(const std::array<const Body*, kPack
   const auto field = [&](Vec3<double> Body::*member) {
     return vector_pack_at([&](int lane) { return (body[lane]->*member).data(); });
   };
-  // spin.y, spin.z, radius, mass
-  const std::array<Pack, 4> tail = transposed({&body[0]->radius - 2, &body[1]->radius - 2,
-                                               &body[2]->radius - 2, &body[3]->radius - 2});
-  return PackedBodies{field(&Body::position), field(&Body::predicted_velocity),
-                      field(&Body::predicted_spin), field(&Body::velocity), field(&Body::spin),
-                      tail[2], tail[3]};
+  // spin.x, spin.y, spin.z, radius: the radius is the fourth row of the spin's transpose. The
+  // mass lane by lane: only laws that read the effective mass load it (not the linear ones).
+  const std::array<Pack, 4> spin_and_radius = transposed(
+      {body[0]->spin.data(), body[1]->spin.data(), body[2]->spin.data(), body[3]->spin.data()});
+  return PackedBodies{field(&Body::position),
+                      field(&Body::predicted_velocity),
+                      field(&Body::predicted_spin),
+                      field(&Body::velocity),
+                      Vec3<Pack>(spin_and_radius[0], spin_and_radius[1], spin_and_radius[2]),
+                      spin_and_radius[3],
+                      pack_of([&](int lane) { return body[lane]->mass; })};
 }
 #endif
 
@@ -837,17 +842,23 @@ void Bed::compute_forces(double history_dt, bool pairs_up_to_date, bool hot_pack
       // threads' busy times in the pair phase 0.918 s and 0.920 s (docs/performance.md).
       const std::size_t begin = boundary(thread), end = boundary(thread + 1);
       // Whether all of p's pairs are in this share: then no other thread touches p's totals.
+      // kWholeList: this thread has the whole list (one thread), and every particle is its own.
+      // The loops that add the pairs are compiled for either case, so that one thread does not
+      // test the ownership of each pair's particles (callgrind, bed_bench --only linear:1:1
+      // --quick: 6 instructions a pair).
       const bool whole_list = begin == 0 && end == pair_count;
       const PairList::Owner* const owner = pairs_.owner.data();
       const auto share = static_cast<PairList::Owner>(thread);
-      const auto own = [&](std::uint32_t p) { return whole_list || owner[p] == share; };
+      const auto own = [&]<bool kWholeList>(std::uint32_t p) {
+        return kWholeList || owner[p] == share;
+      };
       // Pair k's force on i and torques, in pair order onto each total, or stored for the last
       // pass: the same sums either way. Field by field: written as Load{...} temporaries, session
       // 13's pair loop took 100 M more instructions (callgrind, docs/performance.md).
-      const auto add_pair = [&](std::size_t k, const Vec3<double>& force_on_i,
+      const auto add_pair = [&]<bool kWholeList>(std::size_t k, const Vec3<double>& force_on_i,
                                 const Vec3<double>& torque_on_i, const Vec3<double>& torque_on_j) {
         const std::uint32_t i = first[k], j = second[k];
-        if (own(i)) {
+        if (own.template operator()<kWholeList>(i)) {
           total_force[i] += force_on_i;
           total_torque[i] += torque_on_i;
         } else {
@@ -855,7 +866,7 @@ void Bed::compute_forces(double history_dt, bool pairs_up_to_date, bool hot_pack
           on_i.force = force_on_i;
           on_i.torque = torque_on_i;
         }
-        if (own(j)) {
+        if (own.template operator()<kWholeList>(j)) {
           total_force[j] -= force_on_i;
           total_torque[j] += torque_on_j;
         } else {
@@ -886,22 +897,30 @@ void Bed::compute_forces(double history_dt, bool pairs_up_to_date, bool hot_pack
           std::array<const HotBody*, kBlock + kPackLanes> active_i, active_j;
           int count = 0;
           const std::size_t block_end = std::min(end, block_start + kBlock);
-          for (std::size_t k = block_start; k < block_end; ++k) {
-            if (passed_over(k)) continue;
-            const HotBody& a = hot[first[k]];
-            const HotBody& b = hot[second[k]];
-            if (prefetch_bodies) {
-              // The records the pack will read, requested now: this loop then has a block's
-              // misses in flight at once, as it had when it read j's position for every pair.
-              const char* const record = reinterpret_cast<const char*>(&b);
-              __builtin_prefetch(record);
-              __builtin_prefetch(record + 64);
-              __builtin_prefetch(record + sizeof(HotBody) - 1);
+          // Compiled with and without the prefetches, as the loops that add the pairs are
+          // (whole_list): one test a block instead of one a pair.
+          const auto collect = [&]<bool kPrefetch>() {
+            for (std::size_t k = block_start; k < block_end; ++k) {
+              if (passed_over(k)) continue;
+              const HotBody& a = hot[first[k]];
+              const HotBody& b = hot[second[k]];
+              if constexpr (kPrefetch) {
+                // The records the pack will read, requested now: this loop then has a block's
+                // misses in flight at once, as it had when it read j's position for every pair.
+                const char* const record = reinterpret_cast<const char*>(&b);
+                __builtin_prefetch(record);
+                __builtin_prefetch(record + 64);
+                __builtin_prefetch(record + sizeof(HotBody) - 1);
+              }
+              active[count] = static_cast<std::uint32_t>(k);
+              active_i[count] = &a;
+              active_j[count++] = &b;
             }
-            active[count] = static_cast<std::uint32_t>(k);
-            active_i[count] = &a;
-            active_j[count++] = &b;
-          }
+          };
+          if (prefetch_bodies)
+            collect.template operator()<true>();
+          else
+            collect.template operator()<false>();
           for (int extra = count; count > 0 && extra % kPackLanes != 0; ++extra) {
             active[extra] = active[count - 1];
             active_i[extra] = active_i[count - 1];
@@ -937,13 +956,23 @@ void Bed::compute_forces(double history_dt, bool pairs_up_to_date, bool hot_pack
             // virial_of on the pack: per lane the operations of one pair at a time.
             const Pack pair_virial = virial_of(f.force_on_i, i.position, image);
             const int lanes = std::min(kPackLanes, count - start);
-            for (int lane = 0; lane < lanes; ++lane) {
-              const std::size_t k = pair[lane];
-              add_pair(k, lane_of(f.force_on_i, lane), lane_of(f.torque_on_i, lane),
-                       lane_of(f.torque_on_j, lane));
-              engaged[k] = f.active.lane(lane);
-              virial[k] = engaged[k] ? pair_virial.lane(lane) : 0.0;
-            }
+            const auto add_lanes = [&]<bool kWholeList>() {
+              for (int lane = 0; lane < lanes; ++lane) {
+                const std::size_t k = pair[lane];
+                add_pair.template operator()<kWholeList>(k, lane_of(f.force_on_i, lane),
+                                                         lane_of(f.torque_on_i, lane),
+                                                         lane_of(f.torque_on_j, lane));
+                // A local: read back through the byte array, the flag is loaded again after the
+                // store (a byte may alias anything).
+                const bool active = f.active.lane(lane);
+                engaged[k] = active;
+                virial[k] = active ? pair_virial.lane(lane) : 0.0;
+              }
+            };
+            if (whole_list)
+              add_lanes.template operator()<true>();
+            else
+              add_lanes.template operator()<false>();
           }
         }
       }
@@ -964,7 +993,10 @@ void Bed::compute_forces(double history_dt, bool pairs_up_to_date, bool hot_pack
         const auto moved = pair_evaluate.kinematics(g, a.velocity, a.spin, b.velocity, b.spin);
         const auto f = pair_evaluate(g, kinematics, state, dt, kelvin, &moved);
         history.set(k, state);
-        add_pair(k, f.force_on_i, f.torque_on_i, f.torque_on_j);
+        if (whole_list)
+          add_pair.template operator()<true>(k, f.force_on_i, f.torque_on_i, f.torque_on_j);
+        else
+          add_pair.template operator()<false>(k, f.force_on_i, f.torque_on_i, f.torque_on_j);
         engaged[k] = state.in_contact;
         virial[k] = state.in_contact ? virial_of(f.force_on_i, a.position, image) : 0.0;
       }

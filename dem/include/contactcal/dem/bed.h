@@ -475,8 +475,8 @@ class Bed {
     Vec3<double> position, predicted_velocity, predicted_spin, velocity, spin;
     double radius, mass;
   };
-  // No padding: the packed pair loop loads four doubles from each vector (the fourth unused)
-  // and radius and mass with the two doubles before them (packed_bodies in bed.cpp).
+  // No padding: the packed pair loop loads four doubles from each vector (the fourth unused
+  // but after the spin, where it is the radius; packed_bodies in bed.cpp).
   static_assert(sizeof(HotBody) == 17 * sizeof(double));
   std::vector<HotBody> hot_;
   PairList pairs_;

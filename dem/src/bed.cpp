@@ -964,9 +964,9 @@ void Bed::compute_forces(double history_dt, bool pairs_up_to_date, bool hot_pack
                                                          lane_of(f.torque_on_j, lane));
                 // A local: read back through the byte array, the flag is loaded again after the
                 // store (a byte may alias anything).
-                const bool active = f.active.lane(lane);
-                engaged[k] = active;
-                virial[k] = active ? pair_virial.lane(lane) : 0.0;
+                const bool lane_engaged = f.active.lane(lane);
+                engaged[k] = lane_engaged;
+                virial[k] = lane_engaged ? pair_virial.lane(lane) : 0.0;
               }
             };
             if (whole_list)

@@ -204,7 +204,8 @@ CONTACTCAL_INLINE PackedBodies packed_bodies(const std::array<const Body*, kPack
     return vector_pack_at([&](int lane) { return (body[lane]->*member).data(); });
   };
   // spin.x, spin.y, spin.z, radius: the radius is the fourth row of the spin's transpose. The
-  // mass lane by lane: only laws that read the effective mass load it (not the linear ones).
+  // mass lane by lane: only laws that read the reduced radius or the effective mass (one shared
+  // division, sphere_sphere_geometry) load it; the linear laws do not.
   const std::array<Pack, 4> spin_and_radius = transposed(
       {body[0]->spin.data(), body[1]->spin.data(), body[2]->spin.data(), body[3]->spin.data()});
   return PackedBodies{field(&Body::position),

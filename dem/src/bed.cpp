@@ -199,7 +199,7 @@ struct PackedBodies {
   Pack radius, mass;
 };
 template <class Body>
-CONTACTCAL_INLINE PackedBodies packed_bodies(const std::array<const Body*, kPackLanes>& body) {
+CONTACTCAL_INLINE PackedBodies packed_bodies(const Body* const* body) {
   const auto field = [&](Vec3<double> Body::*member) {
     return vector_pack_at([&](int lane) { return (body[lane]->*member).data(); });
   };
@@ -928,14 +928,10 @@ void Bed::compute_forces(double history_dt, bool pairs_up_to_date, bool hot_pack
             active_j[extra] = active_j[count - 1];
           }
           for (int start = 0; start < count; start += kPackLanes) {
-            std::array<std::uint32_t, kPackLanes> pair;
-            std::array<const HotBody*, kPackLanes> i_body, j_body;
-            for (int lane = 0; lane < kPackLanes; ++lane) {
-              pair[lane] = active[start + lane];
-              i_body[lane] = active_i[start + lane];
-              j_body[lane] = active_j[start + lane];
-            }
-            const PackedBodies i = packed_bodies(i_body), j = packed_bodies(j_body);
+            // The pack's pairs and bodies, read in place from the block's arrays.
+            const std::uint32_t* const pair = &active[static_cast<std::size_t>(start)];
+            const PackedBodies i = packed_bodies(&active_i[static_cast<std::size_t>(start)]);
+            const PackedBodies j = packed_bodies(&active_j[static_cast<std::size_t>(start)]);
             // j's image: per lane the same sum as j.position + offset one pair at a time.
             const Vec3<Pack> image(
                 j.position +

@@ -8,6 +8,7 @@
 #include <fstream>
 #include <iostream>
 #include <limits>
+#include <map>
 #include <random>
 #include <thread>
 
@@ -968,6 +969,59 @@ TEST(Bed, PairOwnersFollowTheShareBoundariesAsTheyMove) {
     }
   }
   EXPECT_GT(shared_seen, 400u) << "no particle across a boundary: the test would prove little";
+}
+
+TEST(Bed, PairHistoriesCrossRebuildsOnBothSidesOfThePeriodicBoundary) {
+  // rebuild_pairs carries each pair's history into the new list by the pair's key, and a pair
+  // across the periodic boundary in y is keyed under its higher index, the others under their
+  // lower one: a key formed differently for the old and the new list (a particle that crossed
+  // y = L and was wrapped into the box at the rebuild, say) would restart that pair's history.
+  // Under Luding 2008's plastic law the largest overlap of a contact never decreases while its
+  // history lives: across every step that rebuilt the list, each pair in contact before and after
+  // must keep a largest overlap at least the one it had. The check has teeth where a restarted
+  // history would show: the pair's overlap after the step below its largest one before (a
+  // restart sets the largest overlap to the current one). Both kinds of pair are counted.
+  Bed bed = periodic_gas(300, 1, {"normal.form=luding2008", "sinter.model=none"});
+  const double box = bed.box_side();
+  std::size_t rebuilds_seen = 0, checked_across = 0, checked_inside = 0;
+  using Key = std::pair<std::uint32_t, std::uint32_t>;
+  for (int s = 0; s < 6000 && (checked_across < 20 || checked_inside < 20); ++s) {
+    const PairList& before = bed.pairs();
+    const Particles& P0 = bed.particles();
+    std::map<Key, std::pair<double, bool>> largest;  // ids -> (largest overlap, across y)
+    for (std::size_t k = 0; k < before.size(); ++k) {
+      if (!before.state.sliding[k].in_contact) continue;
+      const std::uint32_t a = P0.id[before.i[k]], b = P0.id[before.j[k]];
+      const bool across = std::abs(P0.position[before.i[k]].y() - P0.position[before.j[k]].y()) >
+                          0.5 * box;
+      largest[{std::min(a, b), std::max(a, b)}] = {before.state.rest[k].max_overlap, across};
+    }
+    const std::size_t rebuilds = bed.rebuilds();
+    bed.step();
+    if (bed.rebuilds() == rebuilds) continue;
+    ++rebuilds_seen;
+    const PairList& after = bed.pairs();
+    const Particles& P = bed.particles();
+    for (std::size_t k = 0; k < after.size(); ++k) {
+      if (!after.state.sliding[k].in_contact) continue;
+      const std::uint32_t a = P.id[after.i[k]], b = P.id[after.j[k]];
+      const auto found = largest.find({std::min(a, b), std::max(a, b)});
+      if (found == largest.end()) continue;
+      const auto [largest_before, across] = found->second;
+      ASSERT_GE(after.state.rest[k].max_overlap, largest_before)
+          << "pair of particles " << a << " and " << b << (across ? " across" : " inside")
+          << " the periodic boundary in y lost its history at rebuild " << bed.rebuilds();
+      // The overlap now, with j's image nearest i.
+      Vec3<double> d = P.position[after.i[k]] - P.position[after.j[k]];
+      d.x() -= box * std::round(d.x() / box);
+      d.y() -= box * std::round(d.y() / box);
+      const double overlap = P.radius[after.i[k]] + P.radius[after.j[k]] - d.norm();
+      if (overlap < largest_before) ++(across ? checked_across : checked_inside);
+    }
+  }
+  EXPECT_GT(rebuilds_seen, 2u);
+  EXPECT_GE(checked_across, 20u) << "too few contacts across the periodic boundary at rebuilds";
+  EXPECT_GE(checked_inside, 20u) << "too few contacts inside the box at rebuilds";
 }
 
 TEST(Bed, NeckCurveChangesByUnderTwoPercentWithTheMassScale) {

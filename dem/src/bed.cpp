@@ -577,10 +577,23 @@ void Bed::rebuild_pairs() {
     for (std::size_t k = 0; k < n; ++k) cell_of[k] = old_cells[members[k]];
     for (std::size_t k = 0; k < n; ++k) members[k] = static_cast<std::uint32_t>(k);
   }
-  // The old pairs in the new numbering, ordered by their key (lower index, higher index). A pair
-  // keeps its orientation (which particle is i): its history is written from i's side.
-  auto key_of = [](std::uint32_t a, std::uint32_t b) {
-    return (std::uint64_t{std::min(a, b)} << 32) | std::max(a, b);
+  // A pair is listed under its lower index, except where it crosses the periodic boundary in y
+  // (the cells' slowest index), where it is listed under its higher one. The threads' shares
+  // are contiguous parts of the list, so a pair lies in the share of the particle it is listed
+  // under: listed under the lower index, the pairs across both boundaries of a two-way split
+  // (the middle and the periodic one) fell to the first thread, which then read the other
+  // core's records for both, while the second thread's drift summed the stored sides of both
+  // (docs/performance.md, session 25). Now each thread has one boundary's. bed_bench --only
+  // linear:1:2, twelve alternating rounds: 1.12x (1.03..1.17); one thread unchanged.
+  const auto crosses_y = [&](std::uint32_t a, std::uint32_t b) {
+    return periodic_offset(P.position[a], P.position[b]).y() != 0.0;
+  };
+  // The key the list is ordered by: (the index it is listed under, the other index). A pair
+  // keeps its orientation (which particle is i) apart from it: its history is written from i's
+  // side.
+  const auto key_of = [&](std::uint32_t a, std::uint32_t b) {
+    const std::uint64_t low = std::min(a, b), high = std::max(a, b);
+    return crosses_y(a, b) ? (high << 32) | low : (low << 32) | high;
   };
   std::vector<std::uint32_t> old_order(pairs_.size());
   std::vector<std::uint64_t> old_keys(pairs_.size());
@@ -607,7 +620,8 @@ void Bed::rebuild_pairs() {
               cell_index((cx + dx + nx) % nx, (cy + dy + nx) % nx, z);
           for (std::uint32_t m = cell_start[neighbour]; m < cell_start[neighbour + 1]; ++m) {
             const std::uint32_t j = members[m];
-            if (j <= i) continue;
+            // Each pair once, under the index key_of lists it under.
+            if (j == i || (j < i) != crosses_y(static_cast<std::uint32_t>(i), j)) continue;
             const Vec3<double> image = P.position[j] + periodic_offset(P.position[i], P.position[j]);
             const double reach = P.radius[i] + P.radius[j] + reach_margin;
             if ((P.position[i] - image).squaredNorm() < reach * reach) candidates.push_back(j);
@@ -620,7 +634,8 @@ void Bed::rebuild_pairs() {
       next.j.push_back(j);
     }
   }
-  // Carry the histories (and orientations) over: both lists are in key order.
+  // Carry the histories (and orientations) over: both lists are in key order (the new one is
+  // built in it: i ascending, each i's candidates ascending).
   const std::size_t count = next.size();
   next.state.resize(count);
   for (std::size_t a = 0, b = 0; a < count && b < old_order.size();) {

@@ -247,9 +247,10 @@ struct ImageShifts {
   static std::uint8_t code_of(const Vec3<double>& shift, double box);
 };
 
-// The pair list, in the order of (min(i, j), max(i, j)); j's image is at position[j] +
-// ImageShifts(box).shift[image]. A pair keeps its orientation across rebuilds: its history is
-// written from i's side.
+// The pair list, in the order of (min(i, j), max(i, j)), except that a pair across the periodic
+// boundary in y is ordered as (max(i, j), min(i, j)) (Bed::rebuild_pairs); j's image is at
+// position[j] + ImageShifts(box).shift[image]. A pair keeps its orientation across rebuilds: its
+// history is written from i's side.
 struct PairList {
   std::vector<std::uint32_t> i, j;
   std::vector<std::uint8_t> image;  // ImageShifts code

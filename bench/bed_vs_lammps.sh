@@ -7,8 +7,10 @@
 # same length after the same 20-step start and reports its fastest. Prints each round's ratio and
 # the median. On a shared VM the rate of either code drifts by +-30% over minutes; the two runs of
 # a round see the same machine, so the median of the per-round ratios is the figure to quote.
-# Then ROUNDS rounds of the bed alone: 2 threads against 1 on the 2178 and the 64x bed, and the
-# 64x bed's cost per particle-step against the 2178 one's, each a per-round ratio and its median.
+# Then ROUNDS rounds of the bed alone: 2 threads against 1 on the 2178 and the 64x bed, the 64x
+# bed's cost per particle-step against the 2178 one's (linear law), 2 threads against 1 with the
+# chapter's bed law, and the full law's cost against the linear law's, each a per-round ratio and
+# its median.
 # Usage: bench/bed_vs_lammps.sh [--quick] [--rounds ROUNDS]
 set -euo pipefail
 cd "$(dirname "$0")/.."
@@ -96,22 +98,29 @@ printf '%s\n' "${ratios[@]}" | sort -g | awk -v nb="$neighbours" '{r[NR] = $1} E
 # The bed's own targets (issue 5), in rounds as well: within a round the cases run back to back,
 # so that their ratios see the same machine. 2 threads against 1 on the 2178 and the 64x bed
 # (target >= 1.7), and the cost per particle-step of the 64x bed against the 2178 one (<= 1.3).
-echo "contactcal's bed (linear law), $rounds rounds: 2 threads / 1 thread, and the 64x bed's cost per particle-step / the 2178 bed's (1 thread):"
-small_scaling=(); large_scaling=(); growth=()
+# Also, on the 2178 bed, 2 threads against 1 with the chapter's bed law (plastic, adhesive,
+# sintering: the law `calibrate bed` runs), and the full chapter law's cost per particle-step
+# against the linear law's (1 thread; target <= 2).
+echo "contactcal's bed, $rounds rounds: 2 threads / 1 thread, and the 64x bed's cost per particle-step / the 2178 bed's (1 thread), linear law; the chapter's bed law on 2 threads / 1; the full law's cost / the linear law's (1 thread):"
+small_scaling=(); large_scaling=(); growth=(); chapter_scaling=(); full_cost=()
 for round in $(seq "$rounds"); do
   if [ $((round % 2)) -eq 1 ]; then
     a=$(case_rate linear:1:1); b=$(case_rate linear:1:2); c=$(case_rate linear:64:1); d=$(case_rate linear:64:2)
+    e=$(case_rate chapter:1:1); f=$(case_rate chapter:1:2); g=$(case_rate full:1:1)
   else
+    g=$(case_rate full:1:1); f=$(case_rate chapter:1:2); e=$(case_rate chapter:1:1)
     d=$(case_rate linear:64:2); c=$(case_rate linear:64:1); b=$(case_rate linear:1:2); a=$(case_rate linear:1:1)
   fi
-  if [ -z "$a" ] || [ -z "$b" ] || [ -z "$c" ] || [ -z "$d" ]; then
-    echo "bed_vs_lammps.sh: round $round of the scaling gave no rate ('$a' '$b' '$c' '$d')" >&2
+  if [ -z "$a" ] || [ -z "$b" ] || [ -z "$c" ] || [ -z "$d" ] || [ -z "$e" ] || [ -z "$f" ] || [ -z "$g" ]; then
+    echo "bed_vs_lammps.sh: round $round of the scaling gave no rate ('$a' '$b' '$c' '$d' '$e' '$f' '$g')" >&2
     exit 1
   fi
   small_scaling+=("$(awk -v x="$a" -v y="$b" 'BEGIN {printf "%.3f", y / x}')")
   large_scaling+=("$(awk -v x="$c" -v y="$d" 'BEGIN {printf "%.3f", y / x}')")
   growth+=("$(awk -v x="$a" -v y="$c" 'BEGIN {printf "%.3f", x / y}')")
-  echo "  round $round: 2178 bed $a / $b, 64x bed $c / $d M particle-steps/s (1 / 2 threads)"
+  chapter_scaling+=("$(awk -v x="$e" -v y="$f" 'BEGIN {printf "%.3f", y / x}')")
+  full_cost+=("$(awk -v x="$a" -v y="$g" 'BEGIN {printf "%.3f", x / y}')")
+  echo "  round $round: 2178 bed $a / $b, 64x bed $c / $d M particle-steps/s (linear law, 1 / 2 threads); chapter's bed law $e / $f; full law $g (1 thread)"
 done
 read -r m lo hi < <(printf '%s\n' "${small_scaling[@]}" | median_of)
 echo "2 threads / 1 thread, 2178 bed: median $m (lowest $lo, highest $hi)"
@@ -119,3 +128,7 @@ read -r m lo hi < <(printf '%s\n' "${large_scaling[@]}" | median_of)
 echo "2 threads / 1 thread, 64x bed: median $m (lowest $lo, highest $hi)"
 read -r m lo hi < <(printf '%s\n' "${growth[@]}" | median_of)
 echo "cost per particle-step, 64x bed / 2178 bed (1 thread): median $m (lowest $lo, highest $hi)"
+read -r m lo hi < <(printf '%s\n' "${chapter_scaling[@]}" | median_of)
+echo "2 threads / 1 thread, 2178 bed, the chapter's bed law: median $m (lowest $lo, highest $hi)"
+read -r m lo hi < <(printf '%s\n' "${full_cost[@]}" | median_of)
+echo "cost per particle-step, full law / linear law (2178 bed, 1 thread): median $m (lowest $lo, highest $hi)"

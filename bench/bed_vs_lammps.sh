@@ -120,7 +120,7 @@ for round in $(seq "$rounds"); do
   growth+=("$(awk -v x="$a" -v y="$c" 'BEGIN {printf "%.3f", x / y}')")
   chapter_scaling+=("$(awk -v x="$e" -v y="$f" 'BEGIN {printf "%.3f", y / x}')")
   full_cost+=("$(awk -v x="$a" -v y="$g" 'BEGIN {printf "%.3f", x / y}')")
-  echo "  round $round: 2178 bed $a / $b, 64x bed $c / $d M particle-steps/s (linear law, 1 / 2 threads); chapter's bed law $e / $f; full law $g (1 thread)"
+  echo "  round $round: linear law, 2178 bed $a / $b, 64x bed $c / $d M particle-steps/s (1 / 2 threads); chapter's bed law, 2178 bed $e / $f M particle-steps/s (1 / 2 threads); full law, 2178 bed $g M particle-steps/s (1 thread)"
 done
 read -r m lo hi < <(printf '%s\n' "${small_scaling[@]}" | median_of)
 echo "2 threads / 1 thread, 2178 bed: median $m (lowest $lo, highest $hi)"

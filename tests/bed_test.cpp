@@ -978,7 +978,8 @@ TEST(Bed, PairHistoriesCrossRebuildsOnBothSidesOfThePeriodicBoundary) {
   // y = L and was wrapped into the box at the rebuild, say) would restart that pair's history.
   // Under Luding 2008's plastic law the largest overlap of a contact never decreases while its
   // history lives: across every step that rebuilt the list, each pair in contact before and after
-  // must keep a largest overlap at least the one it had. The check has teeth where a restarted
+  // must keep a largest overlap at least the one it had, compared exactly (a maximum of doubles
+  // does not round, so no tolerance is needed). The check has teeth where a restarted
   // history would show: the pair's overlap after the step below its largest one before (a
   // restart sets the largest overlap to the current one). Both kinds of pair are counted.
   Bed bed = periodic_gas(300, 1, {"normal.form=luding2008", "sinter.model=none"});

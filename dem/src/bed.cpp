@@ -193,29 +193,27 @@ CONTACTCAL_INLINE void start_totals(const BodyLoads& c, const Law& wall_law, std
 #if defined(CONTACTCAL_PACKED_PAIR_LOOP)
 // The bodies of kPackLanes contacts as packs (body[lane]: a HotBody), each field by one
 // transpose of four rows (HotBody's layout: bed.h): the values of pack_of lane by lane in fewer
-// instructions, and without pack_of's scalar stores that its wide loads then wait for.
-struct PackedBodies {
-  Vec3<Pack> position, predicted_velocity, predicted_spin, velocity, spin;
-  Pack radius, mass;
-};
+// instructions, and without pack_of's scalar stores that its wide loads then wait for. Each field
+// is transposed where the pair loop first uses it: all seventeen transposed before the geometry
+// stayed live across it and were spilled to the stack (perf on bed_bench --only linear:1:1: 21% of
+// the pair loop's samples on instructions with a stack operand, 15% with the fields on demand).
 template <class Body>
-CONTACTCAL_INLINE PackedBodies packed_bodies(const Body* const* body) {
-  const auto field = [&](Vec3<double> Body::*member) {
+struct BodyPacks {
+  const Body* const* body;
+  CONTACTCAL_INLINE Vec3<Pack> operator()(Vec3<double> Body::*member) const {
     return vector_pack_at([&](int lane) { return (body[lane]->*member).data(); });
-  };
-  // spin.x, spin.y, spin.z, radius: the radius is the fourth row of the spin's transpose. The
-  // mass lane by lane: only laws that read the reduced radius or the effective mass (one shared
+  }
+  // spin.x, spin.y, spin.z, radius: the radius is the fourth row of the spin's transpose.
+  CONTACTCAL_INLINE std::array<Pack, 4> spin_and_radius() const {
+    return transposed(
+        {body[0]->spin.data(), body[1]->spin.data(), body[2]->spin.data(), body[3]->spin.data()});
+  }
+  // Lane by lane: only laws that read the reduced radius or the effective mass (one shared
   // division, sphere_sphere_geometry) load it; the linear laws do not.
-  const std::array<Pack, 4> spin_and_radius = transposed(
-      {body[0]->spin.data(), body[1]->spin.data(), body[2]->spin.data(), body[3]->spin.data()});
-  return PackedBodies{field(&Body::position),
-                      field(&Body::predicted_velocity),
-                      field(&Body::predicted_spin),
-                      field(&Body::velocity),
-                      Vec3<Pack>(spin_and_radius[0], spin_and_radius[1], spin_and_radius[2]),
-                      spin_and_radius[3],
-                      pack_of([&](int lane) { return body[lane]->mass; })};
-}
+  CONTACTCAL_INLINE Pack mass() const {
+    return pack_of([&](int lane) { return body[lane]->mass; });
+  }
+};
 #endif
 
 }  // namespace
@@ -945,17 +943,25 @@ void Bed::compute_forces(double history_dt, bool pairs_up_to_date, bool hot_pack
           for (int start = 0; start < count; start += kPackLanes) {
             // The pack's pairs and bodies, read in place from the block's arrays.
             const std::uint32_t* const pair = &active[static_cast<std::size_t>(start)];
-            const PackedBodies i = packed_bodies(&active_i[static_cast<std::size_t>(start)]);
-            const PackedBodies j = packed_bodies(&active_j[static_cast<std::size_t>(start)]);
-            // j's image: per lane the same sum as j.position + offset one pair at a time.
+            const BodyPacks<HotBody> i{&active_i[static_cast<std::size_t>(start)]};
+            const BodyPacks<HotBody> j{&active_j[static_cast<std::size_t>(start)]};
+            const Vec3<Pack> position_i = i(&HotBody::position);
+            const std::array<Pack, 4> spin_and_radius_i = i.spin_and_radius();
+            const std::array<Pack, 4> spin_and_radius_j = j.spin_and_radius();
+            // j's image: per lane the same sum as j's position + offset one pair at a time.
             const Vec3<Pack> image(
-                j.position +
+                j(&HotBody::position) +
                 vector_pack_of([&](int l) { return shifts.shift[image_code[pair[l]]]; }));
-            const auto g =
-                sphere_sphere_geometry<Pack>(i.position, i.radius, i.mass, image, j.radius, j.mass);
-            const auto kinematics = packed.kinematics(g, i.predicted_velocity, i.predicted_spin,
-                                                      j.predicted_velocity, j.predicted_spin);
-            const auto moved = packed.kinematics(g, i.velocity, i.spin, j.velocity, j.spin);
+            const auto g = sphere_sphere_geometry<Pack>(position_i, spin_and_radius_i[3], i.mass(),
+                                                        image, spin_and_radius_j[3], j.mass());
+            const auto kinematics = packed.kinematics(
+                g, i(&HotBody::predicted_velocity), i(&HotBody::predicted_spin),
+                j(&HotBody::predicted_velocity), j(&HotBody::predicted_spin));
+            const auto spin = [](const std::array<Pack, 4>& rows) {
+              return Vec3<Pack>(rows[0], rows[1], rows[2]);
+            };
+            const auto moved = packed.kinematics(g, i(&HotBody::velocity), spin(spin_and_radius_i),
+                                                 j(&HotBody::velocity), spin(spin_and_radius_j));
             std::array<PairHistory::Sliding*, kPackLanes> lane_sliding;
             std::array<PairHistory::Rest*, kPackLanes> lane_rest;
             for (int lane = 0; lane < kPackLanes; ++lane) {
@@ -966,7 +972,7 @@ void Bed::compute_forces(double history_dt, bool pairs_up_to_date, bool hot_pack
             const auto f = packed(g, kinematics, state, dt, kelvin, &moved);
             scatter_states<Law>(state, lane_sliding, lane_rest);
             // virial_of on the pack: per lane the operations of one pair at a time.
-            const Pack pair_virial = virial_of(f.force_on_i, i.position, image);
+            const Pack pair_virial = virial_of(f.force_on_i, position_i, image);
             const int lanes = std::min(kPackLanes, count - start);
             const auto add_lanes = [&]<bool kWholeList>() {
               for (int lane = 0; lane < lanes; ++lane) {

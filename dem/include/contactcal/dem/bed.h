@@ -477,7 +477,7 @@ class Bed {
     double radius, mass;
   };
   // No padding: the packed pair loop loads four doubles from each vector (the fourth unused
-  // but after the spin, where it is the radius; packed_bodies in bed.cpp).
+  // but after the spin, where it is the radius; BodyPacks in bed.cpp).
   static_assert(sizeof(HotBody) == 17 * sizeof(double));
   std::vector<HotBody> hot_;
   PairList pairs_;

@@ -145,12 +145,46 @@ TEST(Bed, FreeFallFollowsTheClosedFormWhereverTheStepIsRead) {
   }
 }
 
+TEST(Bed, AMotionSetBetweenStepsIsTheOneTheNextDriftMovesWith) {
+  // The drift reads each particle's last half-step velocity and spin from the pair loop's
+  // record (Bed::records_to_arrays), except after the arrays were brought up to date, which the
+  // caller may then change. One free particle under gravity, stepped 40 times unread (the
+  // records hold its motion), then given a new velocity and spin: velocity Verlet is exact for a
+  // constant force, so v = v1 - g (t - t1) and x = x1 + v1 (t - t1) - g (t - t1)^2 / 2 after,
+  // to round-off (1e-12 relative). A drift that kept the record's old velocity (0.4 mm/s down
+  // against 2 mm/s up and 1 mm/s along x) misses by far more.
+  Bed bed(bed_contact(), small_bed(200));
+  const double g = 9.81;
+  bed.add_particle(Vec3<double>(30e-6, 30e-6, 50e-6), 1.5e-6);
+  bed.set_walls(false);
+  StagePhysics physics;
+  physics.gravity = g;
+  bed.set_physics(physics);
+  for (int s = 0; s < 40; ++s) bed.step();
+  const Vec3<double> x1 = bed.particles().position[0], v1(1e-3, 0.0, 2e-3), w1(0.0, 50.0, 0.0);
+  const double t1 = bed.time();
+  bed.set_motion(0, v1, w1);
+  for (int s = 1; s <= 30; ++s) {
+    bed.step();
+    const double t = bed.time() - t1;
+    const Particles& P = bed.particles();
+    EXPECT_NEAR(P.velocity[0].x(), v1.x(), 1e-12 * v1.x()) << "step " << s;
+    EXPECT_NEAR(P.velocity[0].z(), v1.z() - g * t, 1e-12 * v1.z()) << "step " << s;
+    EXPECT_NEAR(P.position[0].x(), x1.x() + v1.x() * t, 1e-12 * x1.x()) << "step " << s;
+    EXPECT_NEAR(P.position[0].z(), x1.z() + v1.z() * t - 0.5 * g * t * t, 1e-12 * x1.z())
+        << "step " << s;
+    EXPECT_EQ(P.spin[0], w1) << "step " << s;
+    // Unread for five steps after the first, so that the records carry the motion again.
+    if (s == 1) for (int quiet = 0; quiet < 5; ++quiet) bed.step();
+  }
+}
+
 TEST(Bed, ReadingTheParticlesBetweenStepsChangesNoBit) {
   // A step is left open (Bed::close_step: the closing half kick, and on two threads the sums of
   // the shared particles' stored sides). Closing it early, by reading the particles after every
   // step, must give the bits of closing it in the next drift, across pair-list rebuilds, on one
   // thread and on two. It also fails if a rebuild packs the records from predictions the drift
-  // left only in the records (Bed::predictions_to_arrays left out of rebuild_pairs; checked).
+  // left only in the records (Bed::records_to_arrays left out of rebuild_pairs; checked).
   for (const int threads : {1, 2}) {
     Bed read = periodic_gas(300, threads, kWithTorques), unread = periodic_gas(300, threads, kWithTorques);
     for (int s = 0; s < 1500; ++s) {

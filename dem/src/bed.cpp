@@ -74,11 +74,11 @@ CONTACTCAL_INLINE bool add_stored_sides(const OpenStep& o, std::size_t p, Vec3<d
 // v += h F / m and omega += h M / I with p's totals; whether the velocity is finite.
 CONTACTCAL_INLINE bool closing_kick(const OpenStep& o, std::size_t p, const Vec3<double>& force,
                                     const Vec3<double>& torque, const double* inverse_mass,
-                                    const double* inverse_inertia, Vec3<double>* velocity,
-                                    Vec3<double>* spin) {
-  velocity[p] += (o.half_kick * inverse_mass[p]) * force;
-  spin[p] += (o.half_kick * inverse_inertia[p]) * torque;
-  return std::isfinite(velocity[p].squaredNorm());
+                                    const double* inverse_inertia, Vec3<double>& velocity,
+                                    Vec3<double>& spin) {
+  velocity += (o.half_kick * inverse_mass[p]) * force;
+  spin += (o.half_kick * inverse_inertia[p]) * torque;
+  return std::isfinite(velocity.squaredNorm());
 }
 
 // The open step of `pairs` whose shares had the boundaries `bounds`: compute_forces brought the
@@ -507,7 +507,7 @@ bool Bed::pairs_valid() const {
 }
 
 void Bed::rebuild_pairs() {
-  predictions_to_arrays();  // the renumbered records are packed from the arrays
+  records_to_arrays();  // the renumbered records are packed from the arrays
   auto& P = particles_;
   const std::size_t n = P.size();
   double z_low = kInfinity, z_high = -kInfinity, r_max = 0.0;
@@ -1033,18 +1033,21 @@ void Bed::compute_forces(double history_dt, bool pairs_up_to_date, bool hot_pack
   adjust_pair_shares();
 }
 
-void Bed::predictions_to_arrays() const {
-  if (!predictions_only_in_hot_) return;
-  predictions_only_in_hot_ = false;
+void Bed::records_to_arrays() const {
+  if (!arrays_behind_records_) return;
+  arrays_behind_records_ = false;
   auto& P = particles_;
   for (std::size_t p = 0; p < P.size(); ++p) {
-    P.predicted_velocity[p] = hot_[p].predicted_velocity;
-    P.predicted_spin[p] = hot_[p].predicted_spin;
+    const HotBody& record = hot_[p];
+    P.velocity[p] = record.velocity;
+    P.spin[p] = record.spin;
+    P.predicted_velocity[p] = record.predicted_velocity;
+    P.predicted_spin[p] = record.predicted_spin;
   }
 }
 
 void Bed::close_step() const {
-  predictions_to_arrays();
+  records_to_arrays();
   if (!step_open_) return;
   step_open_ = false;
   auto& P = particles_;
@@ -1058,7 +1061,7 @@ void Bed::close_step() const {
     }
     if (open.half_kick > 0.0)
       finite = closing_kick(open, p, force, torque, P.inverse_mass.data(),
-                            P.inverse_inertia.data(), P.velocity.data(), P.spin.data()) &&
+                            P.inverse_inertia.data(), P.velocity[p], P.spin[p]) &&
                finite;
   }
   if (!finite) throw Error(unstable_message(time_));
@@ -1095,6 +1098,10 @@ void Bed::step() {
   hot_.resize(n);
   indenter_centre_ += dt * indenter_velocity_;
   const BodyLoads body_loads = body_loads_for(dt);
+  // bed_bench, alternating rounds against the drift reading and writing the velocity and spin
+  // arrays: linear:1:1 0.965 of the time (eight rounds), linear:1:2 0.970, linear:64:2 0.86,
+  // linear:64:1 0.99 (with the records then not streamed: streamed, 1.085).
+  const bool from_records = arrays_behind_records_;
   with_loop_law(wall_law_, [&](const auto& wall_evaluate) CONTACTCAL_FLATTEN {
     double move_squared = 0.0;  // a local: OpenMP reduces into it, not through a reference
     bool closed_finite = true;
@@ -1117,15 +1124,17 @@ void Bed::step() {
       const Vec3<double>* const built_at = built_at_.data();
       bool thread_finite = true;
       Vec3<double>* const position = P.position.data();
-      Vec3<double>* const velocity = P.velocity.data();
-      Vec3<double>* const spin = P.spin.data();
+      const Vec3<double>* const velocity = P.velocity.data();
+      const Vec3<double>* const spin = P.spin.data();
       HotBody* const hot = hot_.data();
-      // Where the records outgrow a core's L2, the pair loop reads them back from memory anyway:
-      // written past the caches (stream_record). bed_bench --only linear:64:1, one binary
-      // switched by a variable, four rounds: 1.06x, and 1.10x with the predictions left out of
-      // the arrays too (below); both with the wall prefetch, four alternating rounds against
-      // 8fa8288: 1.16..1.25x.
-      const bool stream_records = n * sizeof(HotBody) > (std::size_t{1} << 20);
+      const bool motion_from_records = from_records;
+      // Where the records outgrow a core's L2, and the drift does not read them, the pair loop
+      // reads them back from memory anyway: written past the caches (stream_record). bed_bench
+      // --only linear:64:1, one binary switched by a variable, four rounds: 1.06x, and 1.10x with
+      // the predictions left out of the arrays too (below); both with the wall prefetch, four
+      // alternating rounds against 8fa8288: 1.16..1.25x.
+      const bool stream_records =
+          !motion_from_records && n * sizeof(HotBody) > (std::size_t{1} << 20);
       // Where the wall's histories outgrow a core's L2, as for the pair loop's bodies.
       // bed_bench --only linear:64:1, five alternating rounds against 8fa8288: 1.12x (1.11..1.24);
       // the distance (8 to 64 particles) made no difference.
@@ -1136,20 +1145,23 @@ void Bed::step() {
       for (std::size_t p = 0; p < n; ++p) {
         Vec3<double> total_force = force[p], total_torque = torque[p];
         if (sums) add_stored_sides(last, p, total_force, total_torque);
+        // The half-step velocity and spin of the last drift, from its record, or from the arrays
+        // after records_to_arrays (which the caller may then have changed).
+        Vec3<double> last_velocity = motion_from_records ? hot[p].velocity : velocity[p];
+        Vec3<double> last_spin = motion_from_records ? hot[p].spin : spin[p];
         if (kicks)
           thread_finite = closing_kick(last, p, total_force, total_torque, inverse_mass,
-                                       inverse_inertia, velocity, spin) &&
+                                       inverse_inertia, last_velocity, last_spin) &&
                           thread_finite;
         const Vec3<double> dv = (half_step * inverse_mass[p]) * total_force;
         const Vec3<double> dw = (half_step * inverse_inertia[p]) * total_torque;
-        const Vec3<double> v = velocity[p] + dv, w = spin[p] + dw;
+        const Vec3<double> v = last_velocity + dv, w = last_spin + dw;
         const Vec3<double> x = position[p] + step * v;
-        velocity[p] = v;
-        spin[p] = w;
         position[p] = x;
         // pack_hot, from the values at hand: calling it reloads the arrays (callgrind: the drift
         // then takes 240 M instructions instead of 156 M, bed_bench --only linear:1:1 --quick).
-        // The predictions go to the record only (predictions_to_arrays).
+        // The velocities, spins and predictions go to the record only (records_to_arrays): the
+        // positions stay in the arrays too, where the pair loop's reach test reads them.
         const auto record = [&] {
           return HotBody{.position = x,
                          .predicted_velocity = v + dv,
@@ -1193,7 +1205,7 @@ void Bed::step() {
     largest_move_squared = move_squared;
     finite = closed_finite;
   });
-  predictions_only_in_hot_ = true;
+  arrays_behind_records_ = true;
   // The last step's closing kick gave a non-finite velocity: reported at that step's end time.
   if (!finite) throw Error(unstable_message(time_));
   time_ += dt;
@@ -1428,7 +1440,7 @@ void Bed::save_state(std::vector<char>& out) const {
 
 void Bed::load_state(binary_io::Reader& in) {
   step_open_ = false;  // the file holds a closed step
-  predictions_only_in_hot_ = false;
+  arrays_behind_records_ = false;
   get(in, time_);
   get(in, box_);
   if (!(box_ > 0.0) || !std::isfinite(box_)) throw InputError("restart file is inconsistent (box side)");

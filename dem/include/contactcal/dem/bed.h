@@ -424,11 +424,13 @@ class Bed {
   // the particles closes the step first; close_step throws as step() would on a non-finite
   // velocity. Const and on mutable members: closing the step changes nothing one can observe.
   void close_step() const;
-  // The drift writes its predictions (the dashpots' end-of-step velocities) to the pair loop's
-  // records only, not to particles_: 48 bytes a particle-step less to memory. This copies them
-  // into particles_, once per step, for whatever reads the particles and for the rebuild, which
-  // packs the records again from particles_ (close_step and rebuild_pairs call it).
-  void predictions_to_arrays() const;
+  // The drift writes the half-step velocities and spins and its predictions (the dashpots'
+  // end-of-step velocities) to the pair loop's records only, not to particles_, and the next
+  // drift reads the velocities and spins back from the records: 144 bytes a particle-step less
+  // to and from memory. This copies them into particles_, for whatever reads the particles and
+  // for the rebuild, which packs the records again from particles_ (close_step and rebuild_pairs
+  // call it); the drift after it reads particles_, which the caller may have changed.
+  void records_to_arrays() const;
   // Where the totals of each particle start (gravity, drag, base wall, indenter), for a step of
   // history_dt [s].
   BodyLoads body_loads_for(double history_dt);
@@ -463,7 +465,7 @@ class Bed {
   bool pair_loop_takes_packs() const;
   bool forces_ready_ = false;
   mutable bool step_open_ = false;
-  mutable bool predictions_only_in_hot_ = false;  // predictions_to_arrays
+  mutable bool arrays_behind_records_ = false;  // records_to_arrays
   double open_half_kick_ = 0.0;  // [s] the half kick left open (0: only the sums)
   // The pair loop's share boundaries of the open step (open_pair_bounds_[t] .. [t + 1]).
   std::vector<std::size_t> open_pair_bounds_;

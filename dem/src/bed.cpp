@@ -948,10 +948,18 @@ void Bed::compute_forces(double history_dt, bool pairs_up_to_date, bool hot_pack
             const Vec3<Pack> position_i = i(&HotBody::position);
             const std::array<Pack, 4> spin_and_radius_i = i.spin_and_radius();
             const std::array<Pack, 4> spin_and_radius_j = j.spin_and_radius();
-            // j's image: per lane the same sum as j's position + offset one pair at a time.
-            const Vec3<Pack> image(
-                j(&HotBody::position) +
-                vector_pack_of([&](int l) { return shifts.shift[image_code[pair[l]]]; }));
+            // j's image: per lane the same sum as j's position + offset one pair at a time. Where
+            // no pair of the pack crosses the box (most packs), j's position itself: x + 0.0 is x
+            // for every x but -0.0, which no position is (rebuild_pairs wraps them into
+            // [0, box), and x + dt v is -0.0 only where x is).
+            int shifted = 0;
+            for (int lane = 0; lane < kPackLanes; ++lane)
+              shifted |= image_code[pair[lane]] ^ ImageShifts::kNoShift;
+            const Vec3<Pack> image =
+                shifted != 0 ? Vec3<Pack>(j(&HotBody::position) + vector_pack_of([&](int l) {
+                                            return shifts.shift[image_code[pair[l]]];
+                                          }))
+                             : j(&HotBody::position);
             const auto g = sphere_sphere_geometry<Pack>(position_i, spin_and_radius_i[3], i.mass(),
                                                         image, spin_and_radius_j[3], j.mass());
             const auto kinematics = packed.kinematics(

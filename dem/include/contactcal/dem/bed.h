@@ -241,6 +241,7 @@ static_assert(sizeof(PairHistory::Sliding) + sizeof(PairHistory::Rest) ==
 // for every pair of every step (on the 139392 bed 70 bytes a particle-step).
 struct ImageShifts {
   static constexpr std::uint8_t kCodes = 9;
+  static constexpr std::uint8_t kNoShift = 4;  // the code of (0, 0, 0): dx = dy = 0
   std::array<Vec3<double>, kCodes> shift;
   explicit ImageShifts(double box);
   // The code of a shift that is one of the nine (component by component equal), else kCodes.

@@ -175,7 +175,8 @@ TEST(Bed, AMotionSetBetweenStepsIsTheOneTheNextDriftMovesWith) {
         << "step " << s;
     EXPECT_EQ(P.spin[0], w1) << "step " << s;
     // Unread for five steps after the first, so that the records carry the motion again.
-    if (s == 1) for (int quiet = 0; quiet < 5; ++quiet) bed.step();
+    if (s == 1)
+      for (int quiet = 0; quiet < 5; ++quiet) bed.step();
   }
 }
 

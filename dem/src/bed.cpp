@@ -962,9 +962,9 @@ void Bed::compute_forces(double history_dt, bool pairs_up_to_date, bool hot_pack
                              : j(&HotBody::position);
             const auto g = sphere_sphere_geometry<Pack>(position_i, spin_and_radius_i[3], i.mass(),
                                                         image, spin_and_radius_j[3], j.mass());
-            const auto kinematics = packed.kinematics(
-                g, i(&HotBody::predicted_velocity), i(&HotBody::predicted_spin),
-                j(&HotBody::predicted_velocity), j(&HotBody::predicted_spin));
+            const auto kinematics =
+                packed.kinematics(g, i(&HotBody::predicted_velocity), i(&HotBody::predicted_spin),
+                                  j(&HotBody::predicted_velocity), j(&HotBody::predicted_spin));
             const auto spin = [](const std::array<Pack, 4>& rows) {
               return Vec3<Pack>(rows[0], rows[1], rows[2]);
             };
@@ -1068,8 +1068,8 @@ void Bed::close_step() const {
       P.torque[p] = torque;
     }
     if (open.half_kick > 0.0)
-      finite = closing_kick(open, p, force, torque, P.inverse_mass.data(),
-                            P.inverse_inertia.data(), P.velocity[p], P.spin[p]) &&
+      finite = closing_kick(open, p, force, torque, P.inverse_mass.data(), P.inverse_inertia.data(),
+                            P.velocity[p], P.spin[p]) &&
                finite;
   }
   if (!finite) throw Error(unstable_message(time_));

@@ -151,7 +151,7 @@ TEST(Bed, AMotionSetBetweenStepsIsTheOneTheNextDriftMovesWith) {
   // caller may then change. One free particle under gravity, stepped 40 times unread (the
   // records hold its motion), then given a new velocity and spin: velocity Verlet is exact for a
   // constant force, so v = v1 - g (t - t1) and x = x1 + v1 (t - t1) - g (t - t1)^2 / 2 after,
-  // to round-off (1e-12 relative). A drift that kept the record's old velocity (0.4 mm/s down
+  // to round-off (1e-12 relative). A drift that kept the record's old velocity (12 mm/s down
   // against 2 mm/s up and 1 mm/s along x) misses by far more.
   Bed bed(bed_contact(), small_bed(200));
   const double g = 9.81;

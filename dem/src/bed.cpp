@@ -1107,8 +1107,8 @@ void Bed::step() {
   indenter_centre_ += dt * indenter_velocity_;
   const BodyLoads body_loads = body_loads_for(dt);
   // bed_bench, alternating rounds against the drift reading and writing the velocity and spin
-  // arrays: linear:1:1 0.965 of the time (eight rounds), linear:1:2 0.970, linear:64:2 0.86,
-  // linear:64:1 0.99 (with the records then not streamed: streamed, 1.085).
+  // arrays (docs/performance.md, session 26): linear:1:1 0.948 of the time (eight rounds),
+  // linear:1:2 0.960, linear:64:1 0.92 (with the records then not streamed: streamed, 1.085).
   const bool from_records = arrays_behind_records_;
   with_loop_law(wall_law_, [&](const auto& wall_evaluate) CONTACTCAL_FLATTEN {
     double move_squared = 0.0;  // a local: OpenMP reduces into it, not through a reference

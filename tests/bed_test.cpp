@@ -1,5 +1,6 @@
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <atomic>
 #include <chrono>
 #include <cstring>
@@ -169,7 +170,9 @@ TEST(Bed, AMotionSetBetweenStepsIsTheOneTheNextDriftMovesWith) {
     const double t = bed.time() - t1;
     const Particles& P = bed.particles();
     EXPECT_NEAR(P.velocity[0].x(), v1.x(), 1e-12 * v1.x()) << "step " << s;
-    EXPECT_NEAR(P.velocity[0].z(), v1.z() - g * t, 1e-12 * v1.z()) << "step " << s;
+    // Relative to the larger of the two terms: v_z passes through zero at t = v1_z / g.
+    EXPECT_NEAR(P.velocity[0].z(), v1.z() - g * t, 1e-12 * std::max(v1.z(), g * t))
+        << "step " << s;
     EXPECT_NEAR(P.position[0].x(), x1.x() + v1.x() * t, 1e-12 * x1.x()) << "step " << s;
     EXPECT_NEAR(P.position[0].z(), x1.z() + v1.z() * t - 0.5 * g * t * t, 1e-12 * x1.z())
         << "step " << s;

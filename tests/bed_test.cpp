@@ -1063,6 +1063,60 @@ TEST(Bed, PairHistoriesCrossRebuildsOnBothSidesOfThePeriodicBoundary) {
   EXPECT_GE(checked_inside, 20u) << "too few contacts inside the box at rebuilds";
 }
 
+TEST(Bed, PairListHoldsEveryPairWithinReachOnceInKeyOrder) {
+  // rebuild_pairs searches the neighbour cells and, with five columns of cells or more, decides
+  // cell by cell which particles a pair is listed under (docs/performance.md, session 27).
+  // Against every pair of particles (O(n^2)): a pair is listed exactly when its surfaces, j's
+  // nearest periodic image taken, are closer than list_margin(), in the order of key_of: (lower
+  // index, higher) or, across the periodic side in y, (higher, lower). The distances are formed
+  // with rebuild_pairs' operations, so the comparison is exact (no tolerance). Two bed sizes:
+  // the per-particle test (four columns) and the per-cell one (seven).
+  for (const double particles : {120.0, 500.0}) {
+    Bed bed = periodic_gas(static_cast<std::size_t>(particles), 1);
+    const double box = bed.box_side();
+    double largest_radius = 0.0;
+    for (const double r : bed.particles().radius) largest_radius = std::max(largest_radius, r);
+    const int columns = static_cast<int>(box / (2.0 * largest_radius + bed.list_margin()));
+    EXPECT_EQ(columns >= 5, particles > 200.0) << columns << " columns of cells";
+    std::size_t rebuilds_checked = 0, across_y = 0;
+    for (int s = 0; s < 4000 && rebuilds_checked < 3; ++s) {
+      const std::size_t rebuilds = bed.rebuilds();
+      bed.step();
+      if (bed.rebuilds() == rebuilds) continue;
+      ++rebuilds_checked;
+      // The positions the list was built from: rebuild_pairs wraps them into the box and
+      // records them (the particles moved by one step since).
+      const std::vector<Vec3<double>>& x = bed.built_at();
+      const std::vector<double>& radius = bed.particles().radius;
+      const auto shift = [box](double d) { return box * std::round(d / box); };
+      std::vector<std::uint64_t> expected;
+      for (std::uint32_t a = 0; a < x.size(); ++a)
+        for (std::uint32_t b = a + 1; b < x.size(); ++b) {
+          const Vec3<double> offset(shift(x[a].x() - x[b].x()), shift(x[a].y() - x[b].y()), 0.0);
+          const Vec3<double> image = x[b] + offset;
+          const double reach = radius[a] + radius[b] + bed.list_margin();
+          if (!((x[a] - image).squaredNorm() < reach * reach)) continue;
+          const bool across = offset.y() != 0.0;
+          across_y += across;
+          expected.push_back(across ? (std::uint64_t{b} << 32) | a : (std::uint64_t{a} << 32) | b);
+        }
+      std::sort(expected.begin(), expected.end());
+      const PairList& list = bed.pairs();
+      std::vector<std::uint64_t> listed;
+      for (std::size_t k = 0; k < list.size(); ++k) {
+        const std::uint64_t low = std::min(list.i[k], list.j[k]),
+                            high = std::max(list.i[k], list.j[k]);
+        const Vec3<double> d = x[list.i[k]] - x[list.j[k]];
+        listed.push_back(shift(d.y()) != 0.0 ? (high << 32) | low : (low << 32) | high);
+      }
+      EXPECT_TRUE(std::is_sorted(listed.begin(), listed.end())) << "rebuild " << bed.rebuilds();
+      ASSERT_EQ(listed, expected) << particles << " particles, rebuild " << bed.rebuilds();
+    }
+    EXPECT_EQ(rebuilds_checked, 3u);
+    EXPECT_GT(across_y, 0u) << "no pair across the periodic side in y";
+  }
+}
+
 TEST(Bed, NeckCurveChangesByUnderTwoPercentWithTheMassScale) {
   // The mass scale slows the dynamics (t_c ~ sqrt(m)), not the sintering: the same packing
   // sintered at mass_scale 1e11 and 4e11 (t_c twice as long) must give nearly the same mean neck

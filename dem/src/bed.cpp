@@ -100,11 +100,20 @@ ContactGeometry<double> base_wall_geometry(const Vec3<double>& centre, double ra
                               Vec3<double>::UnitZ().eval());
 }
 
+// One component of the periodic shift: box * round(d / box) for d = from - to, -box, 0 or box.
+// Closer than 0.49 box, d / box rounds to below 0.5 and the shift is a zero of d's sign (as
+// box * round(d / box) gives it), without the division and the call to round: the pair list's
+// rebuild takes one for each of a particle's ~40 neighbour candidates (docs/performance.md,
+// session 27).
+CONTACTCAL_INLINE double nearest_image_component(double d, double box) {
+  return std::abs(d) < 0.49 * box ? std::copysign(0.0, d) : box * std::round(d / box);
+}
+
 // The shift to add to `to` that brings it to its periodic image nearest `from` (x and y).
 CONTACTCAL_INLINE Vec3<double> nearest_image_shift(const Vec3<double>& from, const Vec3<double>& to,
                                                    double box) {
-  return Vec3<double>(box * std::round((from.x() - to.x()) / box),
-                      box * std::round((from.y() - to.y()) / box), 0.0);
+  return Vec3<double>(nearest_image_component(from.x() - to.x(), box),
+                      nearest_image_component(from.y() - to.y(), box), 0.0);
 }
 
 }  // namespace
@@ -469,6 +478,19 @@ bool PairList::index_slots() {
   return true;
 }
 
+void PairList::clear() {
+  for (auto* v : {&i, &j, &first_entry, &entries, &slot}) v->clear();
+  image.clear();
+  engaged.clear();
+  state.sliding.clear();
+  state.rest.clear();
+  load.clear();
+  span.clear();
+  virial.clear();
+  owner.clear();
+  owner_bounds.clear();
+}
+
 void PairList::update_owners(const std::vector<std::size_t>& bounds) {
   const std::size_t particles = span.size();
   const auto owner_of = [&](std::size_t p) -> Owner {
@@ -603,9 +625,24 @@ void Bed::rebuild_pairs() {
   }
   std::sort(old_order.begin(), old_order.end(),
             [&](std::uint32_t a, std::uint32_t b) { return old_keys[a] < old_keys[b]; });
-  PairList next;
+  // Built in the vectors of the list before last, which keep their capacity (a second list's
+  // memory, about 250 bytes a pair): vectors new at each rebuild are pages the kernel maps on
+  // first touch. Carrying the histories over took 0.46 ms of a 2178-particle rebuild in new
+  // vectors, 0.09 ms in reused ones (docs/performance.md, session 27).
+  PairList next = std::move(spare_pairs_);
+  next.clear();
   std::vector<std::uint32_t> candidates;
+  // With five columns of cells or more, two neighbouring columns span less than 0.49 box, so a
+  // pair crosses the periodic side in y (crosses_y: its nearest image is shifted in y) exactly
+  // where the neighbour column lies across that side; and the particles are numbered in cell
+  // order, so all of a neighbour cell's particles are below i or all above. Whether key_of lists
+  // a pair under i is then decided cell by cell, and only half of the ~40 candidates of a
+  // particle are looked at (a 2178-particle rebuild's neighbour search 0.90 -> 0.68 ms).
+  const bool cells_decide = nx >= 5;
+  // The neighbour columns across the periodic sides, without a modulo for each of the 27 cells.
+  const auto wrapped = [nx](int x) { return x < 0 ? x + nx : x >= nx ? x - nx : x; };
   for (std::size_t i = 0; i < n; ++i) {
+    const Vec3<double>& centre = P.position[i];
     const int c = static_cast<int>(cell_of[i]);
     const int cz = c % nz, cx = (c / nz) % nx, cy = c / (nz * nx);
     candidates.clear();
@@ -614,15 +651,27 @@ void Bed::rebuild_pairs() {
       if (z < 0 || z >= nz) continue;
       for (int dy = -1; dy <= 1; ++dy)
         for (int dx = -1; dx <= 1; ++dx) {
-          const std::size_t neighbour =
-              cell_index((cx + dx + nx) % nx, (cy + dy + nx) % nx, z);
-          for (std::uint32_t m = cell_start[neighbour]; m < cell_start[neighbour + 1]; ++m) {
+          const std::size_t neighbour = cell_index(wrapped(cx + dx), wrapped(cy + dy), z);
+          std::uint32_t m = cell_start[neighbour];
+          if (cells_decide) {
+            const bool across_y = cy + dy < 0 || cy + dy >= nx;
+            if (neighbour == static_cast<std::size_t>(c))
+              m = static_cast<std::uint32_t>(i) + 1;  // the pairs with the cell's later particles
+            else if ((neighbour < static_cast<std::size_t>(c)) != across_y)
+              continue;
+          }
+          for (; m < cell_start[neighbour + 1]; ++m) {
             const std::uint32_t j = members[m];
+            // periodic_offset(centre, x_j), its y first: crosses_y(i, j) is shift_y != 0.
+            const Vec3<double>& other = P.position[j];
+            const double shift_y = nearest_image_component(centre.y() - other.y(), box_);
             // Each pair once, under the index key_of lists it under.
-            if (j == i || (j < i) != crosses_y(static_cast<std::uint32_t>(i), j)) continue;
-            const Vec3<double> image = P.position[j] + periodic_offset(P.position[i], P.position[j]);
+            if (!cells_decide && (j == i || (j < i) != (shift_y != 0.0))) continue;
+            const Vec3<double> image =
+                other +
+                Vec3<double>(nearest_image_component(centre.x() - other.x(), box_), shift_y, 0.0);
             const double reach = P.radius[i] + P.radius[j] + reach_margin;
-            if ((P.position[i] - image).squaredNorm() < reach * reach) candidates.push_back(j);
+            if ((centre - image).squaredNorm() < reach * reach) candidates.push_back(j);
           }
         }
     }
@@ -637,7 +686,8 @@ void Bed::rebuild_pairs() {
   const std::size_t count = next.size();
   next.state.resize(count);
   for (std::size_t a = 0, b = 0; a < count && b < old_order.size();) {
-    const auto key_new = key_of(next.i[a], next.j[a]);
+    // key_of of the new pair: it is listed under next.i[a] (the orientation is not yet restored).
+    const std::uint64_t key_new = (std::uint64_t{next.i[a]} << 32) | next.j[a];
     const auto key_old = old_keys[old_order[b]];
     if (key_new == key_old) {
       const std::uint32_t old = old_order[b];
@@ -679,7 +729,8 @@ void Bed::rebuild_pairs() {
     }
   }
   next.index_slots();
-  pairs_ = std::move(next);
+  std::swap(pairs_, next);
+  spare_pairs_ = std::move(next);
   built_at_ = P.position;
   ++rebuilds_;
 }

@@ -295,6 +295,8 @@ struct PairList {
   // Fills `slot` and `span` from `entries`; false if entries and first_entry do not list each
   // side of each pair exactly once, in pair order per particle (a damaged restart file).
   bool index_slots();
+  // Empties every vector, keeping its capacity.
+  void clear();
   // Brings `owner` to the boundaries `bounds` (ascending, from 0 to size(), at most kNoPairs
   // shares): only the particles of the pairs a boundary moved over, unless the list or the
   // number of shares changed.
@@ -386,6 +388,9 @@ class Bed {
   double first_touch_height(double x, double y, double radius) const;
   double box_side() const { return box_; }
   double skin() const { return skin_; }  // [m] Verlet skin of the pair list
+  // [m] The largest gap between two surfaces at which the list holds their pair: the pair law's
+  // interaction range plus the skin.
+  double list_margin() const { return cutoff_margin_ + skin_; }
 
   // The particles at the end of the last step (close_step).
   const Particles& particles() const {
@@ -393,6 +398,8 @@ class Bed {
     return particles_;
   }
   const PairList& pairs() const { return pairs_; }
+  // The positions [m] the pair list was built from, wrapped into the box (index as the particles).
+  const std::vector<Vec3<double>>& built_at() const { return built_at_; }
   const ParameterSet& parameters() const { return parameters_; }
   const BedConfig& config() const { return config_; }
   // The setting the sinter and cool stages read for the box (BedConfig::lateral_relaxation):
@@ -484,6 +491,7 @@ class Bed {
   static_assert(sizeof(HotBody) == 17 * sizeof(double));
   std::vector<HotBody> hot_;
   PairList pairs_;
+  PairList spare_pairs_;  // the list before last, emptied: rebuild_pairs builds in its vectors
   // The pair loop's thread shares, pair_share_[t] .. pair_share_[t + 1], for the list of rebuild
   // number pair_share_rebuild_ (balance_pair_shares).
   std::vector<std::size_t> pair_share_;

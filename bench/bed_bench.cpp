@@ -7,11 +7,15 @@
 //
 //   bed_bench SETTLED_RESTART [--settled-8x RESTART] [--lammps DIR] [--quick]
 //             [--only LAW:COPIES:THREADS] [--one-contact-loop]
+//   bed_bench --core-round-trip
+// --core-round-trip prints the time for a value to travel from one core to the other and back,
+// on which the two-thread rate of the small bed depends.
 // --one-contact-loop evaluates the pairs one at a time where the bed would take them in packs
 // (Bed::set_pair_loop), to measure what the packs gain.
 // --settled-8x gives a bed of 8 x 2178 particles deposited as such (bed_vs_lammps.sh makes it);
 // without it the 8x case is 2 x 2 copies stacked twice, whose upper half starts loose.
 #include <algorithm>
+#include <atomic>
 #include <chrono>
 #include <cstdlib>
 #include <cmath>
@@ -21,6 +25,7 @@
 #include <iostream>
 #include <sstream>
 #include <string>
+#include <thread>
 #include <vector>
 
 #include "contactcal/data/parameter_file.h"
@@ -147,10 +152,52 @@ void write_lammps(const Bed& bed, const ParameterSet& law, const std::filesystem
 
 }  // namespace
 
+// The time [ns] for a value to go from one core to the other and back: two threads pass a
+// counter between them through one cache line, `exchanges` times; the median of five runs. The
+// two-thread bed exchanges its boundary particles' records, totals and histories between the
+// cores every step, so its two-thread rate depends on this far more than on the cores' speed
+// (docs/performance.md, session 27: 340..400 ns on an AMD EPYC VM, where the small bed ran 1.2x
+// on two threads and LAMMPS's two ranks 1.66x).
+double core_round_trip_ns() {
+  constexpr int kExchanges = 20000;
+  std::vector<double> runs;
+  for (int run = 0; run < 5; ++run) {
+    alignas(64) std::atomic<int> counter{0};
+    std::thread partner([&] {
+      for (int k = 0; k < kExchanges; ++k) {
+        while (counter.load(std::memory_order_acquire) != 2 * k + 1) {
+        }
+        counter.store(2 * k + 2, std::memory_order_release);
+      }
+    });
+    const auto start = std::chrono::steady_clock::now();
+    for (int k = 0; k < kExchanges; ++k) {
+      counter.store(2 * k + 1, std::memory_order_release);
+      while (counter.load(std::memory_order_acquire) != 2 * k + 2) {
+      }
+    }
+    const auto end = std::chrono::steady_clock::now();
+    partner.join();
+    runs.push_back(std::chrono::duration<double, std::nano>(end - start).count() / kExchanges);
+  }
+  std::sort(runs.begin(), runs.end());
+  return runs[runs.size() / 2];
+}
+
 int main(int argc, char** argv) {
+  if (argc == 2 && std::string(argv[1]) == "--core-round-trip") {
+    if (std::thread::hardware_concurrency() < 2) {
+      std::cout << "core round trip: n/a (one CPU)\n";
+      return 0;
+    }
+    std::cout << "core round trip: " << std::fixed << std::setprecision(0) << core_round_trip_ns()
+              << " ns\n";
+    return 0;
+  }
   if (argc < 2) {
     std::cerr << "usage: bed_bench SETTLED_RESTART [--settled-8x RESTART] [--lammps DIR] [--quick] "
-                 "[--only LAW:COPIES:THREADS] [--one-contact-loop]\n";
+                 "[--only LAW:COPIES:THREADS] [--one-contact-loop]\n"
+                 "       bed_bench --core-round-trip\n";
     return 2;
   }
   std::filesystem::path lammps, settled_8x;

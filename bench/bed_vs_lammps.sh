@@ -10,7 +10,8 @@
 # Then ROUNDS rounds of the bed alone: 2 threads against 1 on the 2178 and the 64x bed, the 64x
 # bed's cost per particle-step against the 2178 one's (linear law), 2 threads against 1 with the
 # chapter's bed law, and the full law's cost against the linear law's, each a per-round ratio and
-# its median.
+# its median; with each round, the time a value takes from one core to the other and back
+# (bed_bench --core-round-trip), on which the small bed's two-thread rate depends.
 # Usage: bench/bed_vs_lammps.sh [--quick] [--rounds ROUNDS]
 set -euo pipefail
 cd "$(dirname "$0")/.."
@@ -56,18 +57,29 @@ if ! command -v lmp >/dev/null; then echo "lmp (Debian package lammps) not found
 # particle-steps/s of the fastest of the deck's three timed runs, as bed_bench reports the fastest
 # of its three ("Loop time of T on 1 procs for N steps with M atoms"; the first, 20-step run only
 # builds the neighbour list and is left out)
+# The one-core runs of a round all on one CPU (`pinned`), the rounds taking the CPUs in turn: on a
+# VM one vCPU can run the bed 1.45x slower than the other for minutes (a busy neighbour on its
+# host core; session 27 saw 76..79 against 53..54 ns a particle-step), and runs left to the
+# scheduler then alternate between the two, so that a round compared a code on one vCPU with the
+# other code on the other.
+cpus=$(nproc 2>/dev/null || echo 1)
+pin_cpu=0
+pinned() {
+  if command -v taskset >/dev/null && [ "$cpus" -gt 1 ]; then taskset -c "$pin_cpu" "$@"; else "$@"; fi
+}
 lammps_rate() {
-  (cd "$out/lammps" && OMP_NUM_THREADS=1 lmp -in bed.in -log log.lammps -screen none)
+  (cd "$out/lammps" && export OMP_NUM_THREADS=1 && pinned lmp -in bed.in -log log.lammps -screen none)
   awk '/^Loop time of/ { if (++k > 1 && (best == "" || $9 * $12 / $4 > best)) best = $9 * $12 / $4 }
        END { print best }' "$out/lammps/log.lammps"
 }
 ours_rate() {
-  build/bench/bed_bench "$out/settled.bin" --only linear:1:1 ${args[@]+"${args[@]}"} |
+  pinned build/bench/bed_bench "$out/settled.bin" --only linear:1:1 ${args[@]+"${args[@]}"} |
     awk '/contactcal_linear_1thread_particle_steps_per_second/ {print $2}'
 }
 # particle-steps/s of one bed_bench case LAW:COPIES:THREADS (the table's rate column, in M)
 case_rate() {
-  build/bench/bed_bench "$out/settled.bin" --only "$1" ${args[@]+"${args[@]}"} |
+  local run=(build/bench/bed_bench "$out/settled.bin" --only "$1" ${args[@]+"${args[@]}"})
+  if [[ "$1" == *:1 ]]; then pinned "${run[@]}"; else "${run[@]}"; fi |
     awk '$1 ~ /^(linear|chapter|full)$/ {print $4}'
 }
 # the median of the numbers on stdin, with the lowest and highest: "median lowest highest"
@@ -78,6 +90,7 @@ median_of() {
 echo "LAMMPS (gran/hooke/history, 1 core) against contactcal's bed (linear law, 1 thread), $rounds rounds:"
 ratios=()
 for round in $(seq "$rounds"); do
+  pin_cpu=$(((round - 1) % cpus))
   if [ $((round % 2)) -eq 1 ]; then theirs=$(lammps_rate); ours=$(ours_rate)
   else ours=$(ours_rate); theirs=$(lammps_rate); fi
   if [ -z "$theirs" ] || [ -z "$ours" ]; then
@@ -88,7 +101,8 @@ for round in $(seq "$rounds"); do
   ratio=$(awk -v a="$ours" -v b="$theirs" 'BEGIN {printf "%.3f", a / b}')
   ratios+=("$ratio")
   awk -v r="$round" -v a="$ours" -v b="$theirs" -v q="$ratio" 'BEGIN {
-    printf "  round %d: LAMMPS %.2f M particle-steps/s, contactcal %.2f M, ratio %s\n", r, b / 1e6, a / 1e6, q }'
+    printf "  round %d: LAMMPS %.2f M particle-steps/s, contactcal %.2f M, ratio %s", r, b / 1e6, a / 1e6, q }'
+  if command -v taskset >/dev/null && [ "$cpus" -gt 1 ]; then echo " (CPU $pin_cpu)"; else echo; fi
 done
 neighbours=$(awk '/^Ave neighs\/atom/ {v=$4} END {print v}' "$out/lammps/log.lammps")
 printf '%s\n' "${ratios[@]}" | sort -g | awk -v nb="$neighbours" '{r[NR] = $1} END {
@@ -104,6 +118,7 @@ printf '%s\n' "${ratios[@]}" | sort -g | awk -v nb="$neighbours" '{r[NR] = $1} E
 echo "contactcal's bed, $rounds rounds: 2 threads / 1 thread, and the 64x bed's cost per particle-step / the 2178 bed's (1 thread), linear law; the chapter's bed law on 2 threads / 1; the full law's cost / the linear law's (1 thread):"
 small_scaling=(); large_scaling=(); growth=(); chapter_scaling=(); full_cost=()
 for round in $(seq "$rounds"); do
+  pin_cpu=$(((round - 1) % cpus))
   if [ $((round % 2)) -eq 1 ]; then
     a=$(case_rate linear:1:1); b=$(case_rate linear:1:2); c=$(case_rate linear:64:1); d=$(case_rate linear:64:2)
     e=$(case_rate chapter:1:1); f=$(case_rate chapter:1:2); g=$(case_rate full:1:1)
@@ -115,12 +130,13 @@ for round in $(seq "$rounds"); do
     echo "bed_vs_lammps.sh: round $round of the scaling gave no rate ('$a' '$b' '$c' '$d' '$e' '$f' '$g')" >&2
     exit 1
   fi
+  trip=$(build/bench/bed_bench --core-round-trip | awk '{print $4}')
   small_scaling+=("$(awk -v x="$a" -v y="$b" 'BEGIN {printf "%.3f", y / x}')")
   large_scaling+=("$(awk -v x="$c" -v y="$d" 'BEGIN {printf "%.3f", y / x}')")
   growth+=("$(awk -v x="$a" -v y="$c" 'BEGIN {printf "%.3f", x / y}')")
   chapter_scaling+=("$(awk -v x="$e" -v y="$f" 'BEGIN {printf "%.3f", y / x}')")
   full_cost+=("$(awk -v x="$a" -v y="$g" 'BEGIN {printf "%.3f", x / y}')")
-  echo "  round $round: linear law, 2178 bed $a / $b, 64x bed $c / $d M particle-steps/s (1 / 2 threads); chapter's bed law, 2178 bed $e / $f M particle-steps/s (1 / 2 threads); full law, 2178 bed $g M particle-steps/s (1 thread)"
+  echo "  round $round: linear law, 2178 bed $a / $b, 64x bed $c / $d M particle-steps/s (1 / 2 threads); chapter's bed law, 2178 bed $e / $f M particle-steps/s (1 / 2 threads); full law, 2178 bed $g M particle-steps/s (1 thread); core round trip $trip ns$(command -v taskset >/dev/null && [ "$cpus" -gt 1 ] && echo "; one-thread runs on CPU $pin_cpu")"
 done
 read -r m lo hi < <(printf '%s\n' "${small_scaling[@]}" | median_of)
 echo "2 threads / 1 thread, 2178 bed: median $m (lowest $lo, highest $hi)"

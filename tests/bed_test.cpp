@@ -1070,9 +1070,12 @@ TEST(Bed, PairListHoldsEveryPairWithinReachOnceInKeyOrder) {
   // nearest periodic image taken, are closer than list_margin(), in the order of key_of: (lower
   // index, higher) or, across the periodic side in y, (higher, lower). The distances are formed
   // with rebuild_pairs' operations, so the comparison is exact (no tolerance). Two bed sizes:
-  // the per-particle test (four columns) and the per-cell one (seven).
-  for (const double particles : {120.0, 500.0}) {
-    Bed bed = periodic_gas(static_cast<std::size_t>(particles), 1);
+  // the per-particle test (four columns) and the per-cell one (seven); each searched on one
+  // thread and in two parts on two.
+  for (const auto& [particles, threads] :
+       {std::pair{120.0, 1}, std::pair{500.0, 1}, std::pair{120.0, 2}, std::pair{500.0, 2}}) {
+    SCOPED_TRACE(std::to_string(threads) + " thread(s)");
+    Bed bed = periodic_gas(static_cast<std::size_t>(particles), threads);
     const double box = bed.box_side();
     double largest_radius = 0.0;
     for (const double r : bed.particles().radius) largest_radius = std::max(largest_radius, r);

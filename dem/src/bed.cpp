@@ -615,23 +615,20 @@ void Bed::rebuild_pairs() {
     const std::uint64_t low = std::min(a, b), high = std::max(a, b);
     return crosses_y(a, b) ? (high << 32) | low : (low << 32) | high;
   };
-  std::vector<std::uint32_t> old_order(pairs_.size());
-  std::vector<std::uint64_t> old_keys(pairs_.size());
+  // The old pairs in key order: (key, index), each key unique.
+  std::vector<std::pair<std::uint64_t, std::uint32_t>> old_by_key(pairs_.size());
   for (std::size_t k = 0; k < pairs_.size(); ++k) {
     pairs_.i[k] = renumbered[pairs_.i[k]];
     pairs_.j[k] = renumbered[pairs_.j[k]];
-    old_keys[k] = key_of(pairs_.i[k], pairs_.j[k]);
-    old_order[k] = static_cast<std::uint32_t>(k);
+    old_by_key[k] = {key_of(pairs_.i[k], pairs_.j[k]), static_cast<std::uint32_t>(k)};
   }
-  std::sort(old_order.begin(), old_order.end(),
-            [&](std::uint32_t a, std::uint32_t b) { return old_keys[a] < old_keys[b]; });
+  std::sort(old_by_key.begin(), old_by_key.end());
   // Built in the vectors of the list before last, which keep their capacity (a second list's
   // memory, about 250 bytes a pair): vectors new at each rebuild are pages the kernel maps on
   // first touch. Carrying the histories over took 0.46 ms of a 2178-particle rebuild in new
   // vectors, 0.09 ms in reused ones (docs/performance.md, session 27).
   PairList next = std::move(spare_pairs_);
   next.clear();
-  std::vector<std::uint32_t> candidates;
   // With five columns of cells or more, two neighbouring columns span less than 0.49 box, so a
   // pair crosses the periodic side in y (crosses_y: its nearest image is shifted in y) exactly
   // where the neighbour column lies across that side; and the particles are numbered in cell
@@ -641,56 +638,75 @@ void Bed::rebuild_pairs() {
   const bool cells_decide = nx >= 5;
   // The neighbour columns across the periodic sides, without a modulo for each of the 27 cells.
   const auto wrapped = [nx](int x) { return x < 0 ? x + nx : x >= nx ? x - nx : x; };
-  for (std::size_t i = 0; i < n; ++i) {
-    const Vec3<double>& centre = P.position[i];
-    const int c = static_cast<int>(cell_of[i]);
-    const int cz = c % nz, cx = (c / nz) % nx, cy = c / (nz * nx);
-    candidates.clear();
-    for (int dz = -1; dz <= 1; ++dz) {
-      const int z = cz + dz;
-      if (z < 0 || z >= nz) continue;
-      for (int dy = -1; dy <= 1; ++dy)
-        for (int dx = -1; dx <= 1; ++dx) {
-          const std::size_t neighbour = cell_index(wrapped(cx + dx), wrapped(cy + dy), z);
-          std::uint32_t m = cell_start[neighbour];
-          if (cells_decide) {
-            const bool across_y = cy + dy < 0 || cy + dy >= nx;
-            if (neighbour == static_cast<std::size_t>(c))
-              m = static_cast<std::uint32_t>(i) + 1;  // the pairs with the cell's later particles
-            else if ((neighbour < static_cast<std::size_t>(c)) != across_y)
-              continue;
+  // The search in one contiguous part of the particles per thread, each part's pairs in its own
+  // lists (kept from rebuild to rebuild, as the list's vectors are), joined in order: the list of
+  // one pass over all particles.
+  found_pairs_.resize(static_cast<std::size_t>(threads_));
+  int parts = 1;
+#pragma omp parallel num_threads(threads_)
+  {
+    const int part = omp_get_thread_num();
+    if (part == 0) parts = omp_get_num_threads();
+    auto& [found_i, found_j] = found_pairs_[static_cast<std::size_t>(part)];
+    found_i.clear();
+    found_j.clear();
+    std::vector<std::uint32_t> candidates;
+    const std::size_t last = share_of(part + 1, omp_get_num_threads(), n);
+    for (std::size_t i = share_of(part, omp_get_num_threads(), n); i < last; ++i) {
+      const Vec3<double>& centre = P.position[i];
+      const int c = static_cast<int>(cell_of[i]);
+      const int cz = c % nz, cx = (c / nz) % nx, cy = c / (nz * nx);
+      candidates.clear();
+      for (int dz = -1; dz <= 1; ++dz) {
+        const int z = cz + dz;
+        if (z < 0 || z >= nz) continue;
+        for (int dy = -1; dy <= 1; ++dy)
+          for (int dx = -1; dx <= 1; ++dx) {
+            const std::size_t neighbour = cell_index(wrapped(cx + dx), wrapped(cy + dy), z);
+            std::uint32_t m = cell_start[neighbour];
+            if (cells_decide) {
+              const bool across_y = cy + dy < 0 || cy + dy >= nx;
+              if (neighbour == static_cast<std::size_t>(c))
+                m = static_cast<std::uint32_t>(i) + 1;  // the pairs with the cell's later particles
+              else if ((neighbour < static_cast<std::size_t>(c)) != across_y)
+                continue;
+            }
+            for (; m < cell_start[neighbour + 1]; ++m) {
+              const std::uint32_t j = members[m];
+              // periodic_offset(centre, x_j), its y first: crosses_y(i, j) is shift_y != 0.
+              const Vec3<double>& other = P.position[j];
+              const double shift_y = nearest_image_component(centre.y() - other.y(), box_);
+              // Each pair once, under the index key_of lists it under.
+              if (!cells_decide && (j == i || (j < i) != (shift_y != 0.0))) continue;
+              const Vec3<double> image =
+                  other +
+                  Vec3<double>(nearest_image_component(centre.x() - other.x(), box_), shift_y, 0.0);
+              const double reach = P.radius[i] + P.radius[j] + reach_margin;
+              if ((centre - image).squaredNorm() < reach * reach) candidates.push_back(j);
+            }
           }
-          for (; m < cell_start[neighbour + 1]; ++m) {
-            const std::uint32_t j = members[m];
-            // periodic_offset(centre, x_j), its y first: crosses_y(i, j) is shift_y != 0.
-            const Vec3<double>& other = P.position[j];
-            const double shift_y = nearest_image_component(centre.y() - other.y(), box_);
-            // Each pair once, under the index key_of lists it under.
-            if (!cells_decide && (j == i || (j < i) != (shift_y != 0.0))) continue;
-            const Vec3<double> image =
-                other +
-                Vec3<double>(nearest_image_component(centre.x() - other.x(), box_), shift_y, 0.0);
-            const double reach = P.radius[i] + P.radius[j] + reach_margin;
-            if ((centre - image).squaredNorm() < reach * reach) candidates.push_back(j);
-          }
-        }
+      }
+      std::sort(candidates.begin(), candidates.end());
+      for (std::uint32_t j : candidates) {
+        found_i.push_back(static_cast<std::uint32_t>(i));
+        found_j.push_back(j);
+      }
     }
-    std::sort(candidates.begin(), candidates.end());
-    for (std::uint32_t j : candidates) {
-      next.i.push_back(static_cast<std::uint32_t>(i));
-      next.j.push_back(j);
-    }
+  }
+  for (int part = 0; part < parts; ++part) {
+    const auto& [found_i, found_j] = found_pairs_[static_cast<std::size_t>(part)];
+    next.i.insert(next.i.end(), found_i.begin(), found_i.end());
+    next.j.insert(next.j.end(), found_j.begin(), found_j.end());
   }
   // Carry the histories (and orientations) over: both lists are in key order (the new one is
   // built in it: i ascending, each i's candidates ascending).
   const std::size_t count = next.size();
   next.state.resize(count);
-  for (std::size_t a = 0, b = 0; a < count && b < old_order.size();) {
+  for (std::size_t a = 0, b = 0; a < count && b < old_by_key.size();) {
     // key_of of the new pair: it is listed under next.i[a] (the orientation is not yet restored).
     const std::uint64_t key_new = (std::uint64_t{next.i[a]} << 32) | next.j[a];
-    const auto key_old = old_keys[old_order[b]];
+    const auto [key_old, old] = old_by_key[b];
     if (key_new == key_old) {
-      const std::uint32_t old = old_order[b];
       next.i[a] = pairs_.i[old];
       next.j[a] = pairs_.j[old];
       next.state.copy(a++, pairs_.state, old);

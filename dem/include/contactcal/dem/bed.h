@@ -15,8 +15,9 @@
 
 #include <array>
 #include <cstdint>
-#include <string_view>
 #include <limits>
+#include <string_view>
+#include <utility>
 #include <vector>
 
 #include "contactcal/contact/contact_model.h"
@@ -492,6 +493,8 @@ class Bed {
   std::vector<HotBody> hot_;
   PairList pairs_;
   PairList spare_pairs_;  // the list before last, emptied: rebuild_pairs builds in its vectors
+  // rebuild_pairs' neighbour search, one part of the particles per thread: the pairs (i, j) found.
+  std::vector<std::pair<std::vector<std::uint32_t>, std::vector<std::uint32_t>>> found_pairs_;
   // The pair loop's thread shares, pair_share_[t] .. pair_share_[t + 1], for the list of rebuild
   // number pair_share_rebuild_ (balance_pair_shares).
   std::vector<std::size_t> pair_share_;

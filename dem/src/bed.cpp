@@ -491,6 +491,22 @@ void PairList::clear() {
   owner_bounds.clear();
 }
 
+void PairList::reserve(std::size_t pairs) {
+  if (i.capacity() >= pairs) return;
+  // A quarter more than asked: the list grows and shrinks by a little from one rebuild to the
+  // next, and each vector grown past its capacity is copied into pages the kernel maps on first
+  // touch (on the 139392 bed such a rebuild took 241 ms against 61..66).
+  const std::size_t room = pairs + pairs / 4;
+  for (auto* v : {&i, &j, &slot}) v->reserve(v == &slot ? 2 * room : room);
+  image.reserve(room);
+  engaged.reserve(room);
+  state.sliding.reserve(room);
+  state.rest.reserve(room);
+  load.reserve(2 * room);
+  virial.reserve(room);
+  entries.reserve(2 * room);
+}
+
 void PairList::update_owners(const std::vector<std::size_t>& bounds) {
   const std::size_t particles = span.size();
   const auto owner_of = [&](std::size_t p) -> Owner {
@@ -693,6 +709,10 @@ void Bed::rebuild_pairs() {
       }
     }
   }
+  std::size_t found = 0;
+  for (int part = 0; part < parts; ++part)
+    found += found_pairs_[static_cast<std::size_t>(part)].first.size();
+  next.reserve(found);
   for (int part = 0; part < parts; ++part) {
     const auto& [found_i, found_j] = found_pairs_[static_cast<std::size_t>(part)];
     next.i.insert(next.i.end(), found_i.begin(), found_i.end());

@@ -298,6 +298,8 @@ struct PairList {
   bool index_slots();
   // Empties every vector, keeping its capacity.
   void clear();
+  // Room in every per-pair vector for at least `pairs` pairs.
+  void reserve(std::size_t pairs);
   // Brings `owner` to the boundaries `bounds` (ascending, from 0 to size(), at most kNoPairs
   // shares): only the particles of the pairs a boundary moved over, unless the list or the
   // number of shares changed.

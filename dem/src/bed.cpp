@@ -836,6 +836,16 @@ BodyLoads Bed::body_loads_for(double history_dt) {
           .indenter_velocity = indenter_velocity_};
 }
 
+// The particle pair k is listed under (key_of in rebuild_pairs): its higher index across the
+// periodic side in y (its image shifted in y), else its lower one; the particle count for k past
+// the list's end.
+std::size_t Bed::listed_under(std::size_t k) const {
+  if (k >= pairs_.size()) return particles_.size();
+  const std::uint32_t a = pairs_.i[k], b = pairs_.j[k];
+  const bool across_y = pairs_.image[k] / 3 != 1;  // ImageShifts: code = (dx + 1) + 3 (dy + 1)
+  return across_y ? std::max(a, b) : std::min(a, b);
+}
+
 void Bed::compute_forces(double history_dt, bool pairs_up_to_date, bool hot_packed,
                          bool totals_started, double half_kick) {
   if (!pairs_up_to_date) {
@@ -1197,6 +1207,17 @@ void Bed::step() {
   // arrays (docs/performance.md, session 26): linear:1:1 0.948 of the time (eight rounds),
   // linear:1:2 0.960, linear:64:1 0.92 (with the records then not streamed: streamed, 1.085).
   const bool from_records = arrays_behind_records_;
+  // Each thread drifts the particles whose pairs its share of the last pair loop was listed
+  // under (the first pair of share t is listed under particle drift_split_[t]), so that its
+  // drift reads the totals its own pair loop added to: split into equal halves, about 40
+  // particles a step were drifted by the other core (bed_bench --only linear:1:2, eight
+  // alternating rounds: 0.981 of the time; chapter's bed law 0.978; docs/performance.md,
+  // session 27). Which thread drifts a particle changes no result.
+  drift_split_.clear();
+  if (open_pair_bounds_.size() > 2) {
+    for (const std::size_t bound : open_pair_bounds_) drift_split_.push_back(listed_under(bound));
+    drift_split_.front() = 0;
+  }
   with_loop_law(wall_law_, [&](const auto& wall_evaluate) CONTACTCAL_FLATTEN {
     double move_squared = 0.0;  // a local: OpenMP reduces into it, not through a reference
     bool closed_finite = true;
@@ -1236,8 +1257,13 @@ void Bed::step() {
       const bool prefetch_wall_states =
           loads.base_wall && n * sizeof(ContactState<double>) > (std::size_t{1} << 20);
       constexpr std::size_t kWallPrefetchAhead = 16;
-#pragma omp for schedule(static) nowait
-      for (std::size_t p = 0; p < n; ++p) {
+      const int thread = omp_get_thread_num(), threads = omp_get_num_threads();
+      const bool split_by_pairs = drift_split_.size() == static_cast<std::size_t>(threads) + 1;
+      const std::size_t first = split_by_pairs ? drift_split_[static_cast<std::size_t>(thread)]
+                                               : share_of(thread, threads, n);
+      const std::size_t end = split_by_pairs ? drift_split_[static_cast<std::size_t>(thread) + 1]
+                                             : share_of(thread + 1, threads, n);
+      for (std::size_t p = first; p < end; ++p) {
         Vec3<double> total_force = force[p], total_torque = torque[p];
         if (sums) add_stored_sides(last, p, total_force, total_torque);
         // The half-step velocity and spin of the last drift, from its record, or from the arrays

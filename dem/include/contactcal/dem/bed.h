@@ -425,7 +425,10 @@ class Bed {
   // pair loop's particle records unless the caller did (pack_hot) and starts the particles'
   // totals from gravity, drag and the bodies unless the caller did (totals_started, with the
   // histories of the bodies advanced by history_dt). Leaves the step open (close_step), with
-  // the closing half kick v += half_kick F / m, omega += half_kick M / I to come if half_kick > 0 [s].
+  // the closing half kick v += half_kick F / m, omega += half_kick M / I to come if half_kick > 0
+  // [s]. The particle pair k of pairs_ is listed under (rebuild_pairs' key); the particle count for
+  // k >= pairs_.size().
+  std::size_t listed_under(std::size_t k) const;
   void compute_forces(double history_dt, bool pairs_up_to_date, bool hot_packed,
                       bool totals_started, double half_kick = 0.0);
   // A step ends open (step_open_): velocity Verlet's closing half kick, and the sums of the sides
@@ -480,6 +483,8 @@ class Bed {
   double open_half_kick_ = 0.0;  // [s] the half kick left open (0: only the sums)
   // The pair loop's share boundaries of the open step (open_pair_bounds_[t] .. [t + 1]).
   std::vector<std::size_t> open_pair_bounds_;
+  // The drift's particles per thread, drift_split_[t] .. drift_split_[t + 1] (step()).
+  std::vector<std::size_t> drift_split_;
   int threads_ = 1;
   std::size_t rebuilds_ = 0, steps_ = 0;
 

@@ -14,11 +14,14 @@
 // (Bed::set_pair_loop), to measure what the packs gain.
 // --settled-8x gives a bed of 8 x 2178 particles deposited as such (bed_vs_lammps.sh makes it);
 // without it the 8x case is 2 x 2 copies stacked twice, whose upper half starts loose.
+#include <pthread.h>
+#include <sched.h>
+
 #include <algorithm>
 #include <atomic>
 #include <chrono>
-#include <cstdlib>
 #include <cmath>
+#include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <iomanip>
@@ -152,24 +155,39 @@ void write_lammps(const Bed& bed, const ParameterSet& law, const std::filesystem
 
 }  // namespace
 
-// The time [ns] for a value to go from one core to the other and back: two threads pass a
-// counter between them through one cache line, `exchanges` times; the median of five runs. The
+// The time [ns] for a value to go from CPU 0 to CPU 1 and back: two threads, one on each, pass
+// a counter between them through one cache line 100000 times; the median of five runs. The
 // two-thread bed exchanges its boundary particles' records, totals and histories between the
-// cores every step, so its two-thread rate depends on this far more than on the cores' speed
-// (docs/performance.md, session 27: 340..400 ns on an AMD EPYC VM, where the small bed ran 1.2x
-// on two threads and LAMMPS's two ranks 1.66x).
+// cores every step, so its two-thread rate depends on this (docs/performance.md, session 27: on
+// an AMD EPYC VM, 334..405 ns while the small bed ran 1.23x on two threads, 102..106 ns while
+// it ran 1.75x).
 double core_round_trip_ns() {
-  constexpr int kExchanges = 20000;
+  constexpr int kExchanges = 100000;
+  // Each thread on its own CPU (0 and 1): left to the scheduler, both sometimes ran on one CPU
+  // for part of a run, and the figure scattered from 100 to 1000 ns between runs.
+  const auto pin_to = [](int cpu) {
+    cpu_set_t set;
+    CPU_ZERO(&set);
+    CPU_SET(cpu, &set);
+    pthread_setaffinity_np(pthread_self(), sizeof set, &set);
+  };
+  cpu_set_t before;
+  pthread_getaffinity_np(pthread_self(), sizeof before, &before);
+  pin_to(0);
   std::vector<double> runs;
   for (int run = 0; run < 5; ++run) {
     alignas(64) std::atomic<int> counter{0};
     std::thread partner([&] {
+      pin_to(1);
+      counter.store(-1, std::memory_order_release);  // running on its CPU: the timing may start
       for (int k = 0; k < kExchanges; ++k) {
         while (counter.load(std::memory_order_acquire) != 2 * k + 1) {
         }
         counter.store(2 * k + 2, std::memory_order_release);
       }
     });
+    while (counter.load(std::memory_order_acquire) != -1) {
+    }
     const auto start = std::chrono::steady_clock::now();
     for (int k = 0; k < kExchanges; ++k) {
       counter.store(2 * k + 1, std::memory_order_release);
@@ -180,6 +198,7 @@ double core_round_trip_ns() {
     partner.join();
     runs.push_back(std::chrono::duration<double, std::nano>(end - start).count() / kExchanges);
   }
+  pthread_setaffinity_np(pthread_self(), sizeof before, &before);
   std::sort(runs.begin(), runs.end());
   return runs[runs.size() / 2];
 }

@@ -8,8 +8,8 @@
 //   bed_bench SETTLED_RESTART [--settled-8x RESTART] [--lammps DIR] [--quick]
 //             [--only LAW:COPIES:THREADS] [--one-contact-loop]
 //   bed_bench --core-round-trip
-// --core-round-trip prints the time for a value to travel from one core to the other and back,
-// on which the two-thread rate of the small bed depends.
+// --core-round-trip prints the time for a value to travel from CPU 0 to CPU 1 and back, on which
+// the two-thread rate of the small bed depends.
 // --one-contact-loop evaluates the pairs one at a time where the bed would take them in packs
 // (Bed::set_pair_loop), to measure what the packs gain.
 // --settled-8x gives a bed of 8 x 2178 particles deposited as such (bed_vs_lammps.sh makes it);
@@ -26,6 +26,7 @@
 #include <fstream>
 #include <iomanip>
 #include <iostream>
+#include <limits>
 #include <sstream>
 #include <string>
 #include <thread>
@@ -160,11 +161,12 @@ void write_lammps(const Bed& bed, const ParameterSet& law, const std::filesystem
 // two-thread bed exchanges its boundary particles' records, totals and histories between the
 // cores every step, so its two-thread rate depends on this (docs/performance.md, session 27: on
 // an AMD EPYC VM, 334..405 ns while the small bed ran 1.23x on two threads, 102..106 ns while
-// it ran 1.75x).
+// it ran 1.75x). Meaningful on an otherwise idle machine (with a build running beside it: over
+// 1000 ns). NaN where the process may not run on both CPUs.
 double core_round_trip_ns() {
   constexpr int kExchanges = 100000;
-  // Each thread on its own CPU (0 and 1): left to the scheduler, both sometimes ran on one CPU
-  // for part of a run, and the figure scattered from 100 to 1000 ns between runs.
+  // Each thread on its own CPU (0 and 1), the timing started once the partner runs: without
+  // either, the figure scattered from 90 to 1191 ns between runs a minute apart.
   const auto pin_to = [](int cpu) {
     cpu_set_t set;
     CPU_ZERO(&set);
@@ -172,7 +174,9 @@ double core_round_trip_ns() {
     pthread_setaffinity_np(pthread_self(), sizeof set, &set);
   };
   cpu_set_t before;
-  pthread_getaffinity_np(pthread_self(), sizeof before, &before);
+  if (pthread_getaffinity_np(pthread_self(), sizeof before, &before) != 0 ||
+      !CPU_ISSET(0, &before) || !CPU_ISSET(1, &before))
+    return std::numeric_limits<double>::quiet_NaN();
   pin_to(0);
   std::vector<double> runs;
   for (int run = 0; run < 5; ++run) {
@@ -205,12 +209,12 @@ double core_round_trip_ns() {
 
 int main(int argc, char** argv) {
   if (argc == 2 && std::string(argv[1]) == "--core-round-trip") {
-    if (std::thread::hardware_concurrency() < 2) {
-      std::cout << "core round trip: n/a (one CPU)\n";
-      return 0;
-    }
-    std::cout << "core round trip: " << std::fixed << std::setprecision(0) << core_round_trip_ns()
-              << " ns\n";
+    const double round_trip = core_round_trip_ns();
+    if (std::isnan(round_trip))
+      std::cout << "core round trip: n/a (the process may not run on CPUs 0 and 1)\n";
+    else
+      std::cout << "core round trip: " << std::fixed << std::setprecision(0) << round_trip
+                << " ns\n";
     return 0;
   }
   if (argc < 2) {

@@ -130,13 +130,13 @@ for round in $(seq "$rounds"); do
     echo "bed_vs_lammps.sh: round $round of the scaling gave no rate ('$a' '$b' '$c' '$d' '$e' '$f' '$g')" >&2
     exit 1
   fi
-  trip=$(build/bench/bed_bench --core-round-trip | awk '{print $4}')
+  trip=$(build/bench/bed_bench --core-round-trip | awk -F': ' '{print $2}')
   small_scaling+=("$(awk -v x="$a" -v y="$b" 'BEGIN {printf "%.3f", y / x}')")
   large_scaling+=("$(awk -v x="$c" -v y="$d" 'BEGIN {printf "%.3f", y / x}')")
   growth+=("$(awk -v x="$a" -v y="$c" 'BEGIN {printf "%.3f", x / y}')")
   chapter_scaling+=("$(awk -v x="$e" -v y="$f" 'BEGIN {printf "%.3f", y / x}')")
   full_cost+=("$(awk -v x="$a" -v y="$g" 'BEGIN {printf "%.3f", x / y}')")
-  echo "  round $round: linear law, 2178 bed $a / $b, 64x bed $c / $d M particle-steps/s (1 / 2 threads); chapter's bed law, 2178 bed $e / $f M particle-steps/s (1 / 2 threads); full law, 2178 bed $g M particle-steps/s (1 thread); core round trip $trip ns$(command -v taskset >/dev/null && [ "$cpus" -gt 1 ] && echo "; one-thread runs on CPU $pin_cpu")"
+  echo "  round $round: linear law, 2178 bed $a / $b, 64x bed $c / $d M particle-steps/s (1 / 2 threads); chapter's bed law, 2178 bed $e / $f M particle-steps/s (1 / 2 threads); full law, 2178 bed $g M particle-steps/s (1 thread); core round trip $trip$(command -v taskset >/dev/null && [ "$cpus" -gt 1 ] && echo "; one-thread runs on CPU $pin_cpu")"
 done
 read -r m lo hi < <(printf '%s\n' "${small_scaling[@]}" | median_of)
 echo "2 threads / 1 thread, 2178 bed: median $m (lowest $lo, highest $hi)"

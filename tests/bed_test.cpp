@@ -1069,7 +1069,8 @@ TEST(Bed, PairListHoldsEveryPairWithinReachOnceInKeyOrder) {
   // Against every pair of particles (O(n^2)): a pair is listed exactly when its surfaces, j's
   // nearest periodic image taken, are closer than list_margin(), in the order of key_of: (lower
   // index, higher) or, across the periodic side in y, (higher, lower). The distances are formed
-  // with rebuild_pairs' operations, so the comparison is exact (no tolerance). Two bed sizes:
+  // with rebuild_pairs' operations, from the particle the pair is listed under to the other's
+  // image, so the comparison is exact (no tolerance). Two bed sizes:
   // the per-particle test (four columns) and the per-cell one (seven); each searched on one
   // thread and in two parts on two.
   for (const auto& [particles, threads] :
@@ -1095,11 +1096,13 @@ TEST(Bed, PairListHoldsEveryPairWithinReachOnceInKeyOrder) {
       std::vector<std::uint64_t> expected;
       for (std::uint32_t a = 0; a < x.size(); ++a)
         for (std::uint32_t b = a + 1; b < x.size(); ++b) {
-          const Vec3<double> offset(shift(x[a].x() - x[b].x()), shift(x[a].y() - x[b].y()), 0.0);
-          const Vec3<double> image = x[b] + offset;
-          const double reach = radius[a] + radius[b] + bed.list_margin();
-          if (!((x[a] - image).squaredNorm() < reach * reach)) continue;
-          const bool across = offset.y() != 0.0;
+          // Across in y (shift(-d) is -shift(d)), the pair is listed under b and measured from b.
+          const bool across = shift(x[a].y() - x[b].y()) != 0.0;
+          const std::uint32_t from = across ? b : a, to = across ? a : b;
+          const Vec3<double> image = x[to] + Vec3<double>(shift(x[from].x() - x[to].x()),
+                                                          shift(x[from].y() - x[to].y()), 0.0);
+          const double reach = radius[from] + radius[to] + bed.list_margin();
+          if (!((x[from] - image).squaredNorm() < reach * reach)) continue;
           across_y += across;
           expected.push_back(across ? (std::uint64_t{b} << 32) | a : (std::uint64_t{a} << 32) | b);
         }

@@ -497,14 +497,17 @@ void PairList::reserve(std::size_t pairs) {
   // next, and each vector grown past its capacity is copied into pages the kernel maps on first
   // touch (on the 139392 bed such a rebuild took 241 ms against 61..66).
   const std::size_t room = pairs + pairs / 4;
-  for (auto* v : {&i, &j, &slot}) v->reserve(v == &slot ? 2 * room : room);
+  i.reserve(room);
+  j.reserve(room);
   image.reserve(room);
   engaged.reserve(room);
   state.sliding.reserve(room);
   state.rest.reserve(room);
-  load.reserve(2 * room);
   virial.reserve(room);
+  // Two sides a pair.
+  slot.reserve(2 * room);
   entries.reserve(2 * room);
+  load.reserve(2 * room);
 }
 
 void PairList::update_owners(const std::vector<std::size_t>& bounds) {
@@ -1211,8 +1214,9 @@ void Bed::step() {
   // under (the first pair of share t is listed under particle drift_split_[t]), so that its
   // drift reads the totals its own pair loop added to: split into equal halves, about 40
   // particles a step were drifted by the other core (bed_bench --only linear:1:2, eight
-  // alternating rounds: 0.981 of the time; chapter's bed law 0.978; docs/performance.md,
-  // session 27). Which thread drifts a particle changes no result.
+  // alternating rounds on a VM whose cores were ~350 ns apart: 0.981 of the time, the chapter's
+  // bed law 0.978; ~100 ns apart: 0.993 and 1.006, and 0.978; docs/performance.md, session 27).
+  // Which thread drifts a particle changes no result.
   drift_split_.clear();
   if (open_pair_bounds_.size() > 2) {
     for (const std::size_t bound : open_pair_bounds_) drift_split_.push_back(listed_under(bound));

@@ -426,9 +426,7 @@ class Bed {
   // totals from gravity, drag and the bodies unless the caller did (totals_started, with the
   // histories of the bodies advanced by history_dt). Leaves the step open (close_step), with
   // the closing half kick v += half_kick F / m, omega += half_kick M / I to come if half_kick > 0
-  // [s]. The particle pair k of pairs_ is listed under (rebuild_pairs' key); the particle count for
-  // k >= pairs_.size().
-  std::size_t listed_under(std::size_t k) const;
+  // [s].
   void compute_forces(double history_dt, bool pairs_up_to_date, bool hot_packed,
                       bool totals_started, double half_kick = 0.0);
   // A step ends open (step_open_): velocity Verlet's closing half kick, and the sums of the sides
@@ -438,6 +436,9 @@ class Bed {
   // the particles closes the step first; close_step throws as step() would on a non-finite
   // velocity. Const and on mutable members: closing the step changes nothing one can observe.
   void close_step() const;
+  // The particle pair k of pairs_ is listed under (rebuild_pairs' key_of, here from the pair's
+  // image code); the particle count for k >= pairs_.size().
+  std::size_t listed_under(std::size_t k) const;
   // The drift writes the half-step velocities and spins and its predictions (the dashpots'
   // end-of-step velocities) to the pair loop's records only, not to particles_, and the next
   // drift reads the velocities and spins back from the records: 144 bytes a particle-step less

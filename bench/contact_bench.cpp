@@ -30,15 +30,28 @@ void one_contact_after_another(benchmark::State& state, Evaluate&& evaluate) {
   ContactState<double> history;
   V ri(0.1e-6, 0.2e-6, 16.99e-6), rj(0, 0, 0);
   const V vi(1e-3, -2e-3, -1e-3), wi(10, -20, 30), vj = V::Zero(), wj(-5, 2, 1);
+  // Each step moves the centre, as an integrator does, so that the evaluation cannot be hoisted:
+  // perpendicular to the separation (the overlap stays 8.5 nm over 10^8 steps), and all three
+  // coordinates at once (the step is opaque to the compiler), as an integrator's position update
+  // writes them. Moving x alone (the benchmark before session 28) stored 8 bytes that the next
+  // geometry loaded as 16 with y: a store the load cannot be forwarded from, which holds the load
+  // until the store has retired, after the whole evaluation before it, and so kept successive
+  // evaluations from overlapping: 16 ns more a contact on the AMD VM (docs/performance.md).
+  V step(1e-15, -0.5e-15, 0);
+  benchmark::DoNotOptimize(step);
   double sink = 0;
   for (auto _ : state) {
     const auto g = sphere_sphere_geometry<double>(ri, 8.5e-6, 1e-11, rj, 8.5e-6, 1e-11);
     const auto k = contact_kinematics<double>(g, vi, wi, vj, wj);
     const auto f = evaluate(g, k, history);
     sink += f.force_on_i.x();
-    ri.x() += 1e-15;  // keep the compiler from hoisting the evaluation
+    ri += step;
     benchmark::DoNotOptimize(sink);
   }
+  // What the benchmark measured: still in contact, with the sliding spring at its yield limit.
+  const auto g = sphere_sphere_geometry<double>(ri, 8.5e-6, 1e-11, rj, 8.5e-6, 1e-11);
+  state.counters["overlap_nm"] = 1e9 * g.overlap;
+  state.counters["sliding_yielded"] = history.sliding_yielded ? 1 : 0;
 }
 
 // The slots dispatched at run time, as the two-body integrator and the fits have them.

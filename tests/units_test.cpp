@@ -2,6 +2,7 @@
 
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <numbers>
 
 #include "contactcal/contact/error.h"
@@ -58,6 +59,30 @@ TEST(Units, StrictNumbersRejectTrailingTextAndNonFiniteValues) {
   EXPECT_FALSE(parse_double("2.5x", v));
   EXPECT_FALSE(parse_double("inf", v));
   EXPECT_FALSE(parse_double("", v));
+}
+
+// The expected texts follow JCGM 100:2008 Sec. 7.2.6 by hand: the uncertainty to two significant
+// digits, the value to the same decimal place. Exact strings: the format is what users read.
+TEST(Units, ValuesWithUncertaintyShowTheDigitsTheUncertaintyAllows) {
+  // The report's k1 and delta_max (in nm) of the synthetic indentation fit.
+  EXPECT_EQ(with_uncertainty(9999.94, 1.91136), "9999.9 ± 1.9");
+  EXPECT_EQ(with_uncertainty(100.011, 0.025617), "100.011 ± 0.026");
+  EXPECT_EQ(with_uncertainty(0.2338, 0.0048, "+-"), "0.2338 +- 0.0048");
+  // An uncertainty larger than the value, and a negative value.
+  EXPECT_EQ(with_uncertainty(17.13, 43.0), "17 ± 43");
+  EXPECT_EQ(with_uncertainty(-144.3, 33.0), "-144 ± 33");
+  // Places left of the point are rounded, not printed as noise.
+  EXPECT_EQ(with_uncertainty(123456.0, 3400.0), "123500 ± 3400");
+  // Two significant digits after rounding: 0.0996 is 0.10, not 0.100.
+  EXPECT_EQ(with_uncertainty(1.2345, 0.0996), "1.23 ± 0.10");
+  // Small and large magnitudes share a power of ten, as the chapter prints (7.9 +- 0.3)e-4.
+  EXPECT_EQ(with_uncertainty(0.000789, 3.0e-5), "(7.89 ± 0.30)e-4");
+  EXPECT_EQ(with_uncertainty(2.5e6, 1.2e4), "(2.500 ± 0.012)e6");
+  // A value that rounds to zero at the uncertainty's place reads 0.
+  EXPECT_EQ(with_uncertainty(-0.001, 0.5), "0.00 ± 0.50");
+  // No usable uncertainty: four significant digits and n/a.
+  EXPECT_EQ(with_uncertainty(5.00012, 0.0), "5 ± n/a");
+  EXPECT_EQ(with_uncertainty(12.3456, std::nan("")), "12.35 ± n/a");
 }
 
 }  // namespace

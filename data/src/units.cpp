@@ -1,8 +1,11 @@
 #include "contactcal/data/units.h"
 
+#include <algorithm>
 #include <charconv>
 #include <cmath>
+#include <iomanip>
 #include <numbers>
+#include <sstream>
 #include <vector>
 
 #include "contactcal/contact/error.h"
@@ -176,6 +179,35 @@ double parse_quantity(std::string_view text, std::string_view si_unit, std::stri
                      describe_dimension(given.dimension) + ") does not match the expected \"" +
                      std::string(si_unit) + "\" (" + describe_dimension(expected.dimension) + ")");
   return (to_si(value, given) - expected.offset) / expected.factor;
+}
+
+std::string with_uncertainty(double value, double uncertainty, std::string_view plus_minus) {
+  std::ostringstream out;
+  if (!(uncertainty > 0.0 && std::isfinite(uncertainty) && std::isfinite(value))) {
+    out << std::setprecision(4) << value << " " << plus_minus << " n/a";
+    return out.str();
+  }
+  // A shared power of ten where fixed notation would be hard to read.
+  const double magnitude = std::max(std::abs(value), uncertainty);
+  const int exponent = magnitude < 1e-2 || magnitude >= 1e6
+                           ? static_cast<int>(std::floor(std::log10(magnitude)))
+                           : 0;
+  const double scale = std::pow(10.0, -exponent);
+  double v = value * scale, u = uncertainty * scale;
+  // JCGM 100:2008 Sec. 7.2.6: two significant digits of the uncertainty set the last place shown.
+  int decimals = 1 - static_cast<int>(std::floor(std::log10(u)));
+  // 0.0996 rounds to 0.100 at three decimals: two significant digits are 0.10.
+  if (std::round(u * std::pow(10.0, decimals)) >= 100.0) --decimals;
+  // Rounded at that place here, not only by the stream: places left of the point are printed
+  // whole ("123500 ± 3400"), and a value that rounds to zero reads 0, not -0.00.
+  const double place = std::pow(10.0, -decimals);
+  v = std::round(v / place) * place + 0.0;
+  if (decimals < 0) u = std::round(u / place) * place;
+  out << std::fixed << std::setprecision(std::clamp(decimals, 0, 15));
+  if (exponent != 0) out << "(";
+  out << v << " " << plus_minus << " " << u;
+  if (exponent != 0) out << ")e" << exponent;
+  return out.str();
 }
 
 }  // namespace contactcal

@@ -13,6 +13,7 @@
 #include "contactcal/data/json_document.h"
 #include "contactcal/data/parameter_file.h"
 #include "contactcal/data/plot.h"
+#include "contactcal/data/units.h"
 
 namespace contactcal {
 namespace {
@@ -34,10 +35,10 @@ std::string format(double value, int digits = 4) {
   return out.str();
 }
 
-// "value +- stderr unit" in a readable unit.
+// "value +- stderr unit" in a readable unit, with the digits the standard error allows.
 std::string with_error(double value, double error, const std::string& si_unit) {
   const auto [unit, factor] = display_unit(si_unit, std::max(std::abs(value), std::abs(error)));
-  return format(value / factor) + " &plusmn; " + format(error / factor, 2) +
+  return with_uncertainty(value / factor, error / factor, "&plusmn;") +
          (unit == "1" ? "" : " " + unit);
 }
 

@@ -184,6 +184,19 @@ TEST(Cli, RunWritesEveryResultFileAndReplacesThePreviousResultsOnlyAtTheEnd) {
   std::stringstream text;
   text << html.rdbuf();
   EXPECT_NE(text.str().find("<img src=\"plots/rolling_untreated_lambda_a.svg\""), std::string::npos);
+  // report.md gives each fit's parameters with the digits their standard errors allow and their
+  // 95% intervals (t with 87 degrees of freedom), and names the strongly correlated pair. The
+  // synthetic indentation curve was drawn from k1 = 1e4 N/m, k_max = 5e4 N/m, delta_max = 100 nm
+  // with noise: the fit recovers each within half a standard error, and k_max and delta_max, which
+  // the unloading branches share, are correlated at 0.96.
+  std::ifstream md_file(out + "/report.md");
+  std::stringstream md;
+  md << md_file.rdbuf();
+  for (const char* row : {"| k1 | 9999.9 &plusmn; 1.9 N/m | 9996.1 .. 10003.7 N/m |",
+                          "| k_max | 50014 &plusmn; 32 N/m | 49952 .. 50077 N/m |",
+                          "| delta_max | 100.011 &plusmn; 0.026 nm | 99.960 .. 100.062 nm |",
+                          "k_max and delta_max are correlated at 0.959"})
+    EXPECT_NE(md.str().find(row), std::string::npos) << row;
   // The curve files name the data by file name, not by the path it was read from on this
   // machine: each rail angle's points, then its line.
   std::ifstream rail_curves(out + "/curves/rail.csv");

@@ -85,5 +85,14 @@ TEST(Units, ValuesWithUncertaintyShowTheDigitsTheUncertaintyAllows) {
   EXPECT_EQ(with_uncertainty(12.3456, std::nan("")), "12.35 ± n/a");
 }
 
+TEST(Units, IntervalsTakeTheirUncertaintysDigits) {
+  // k1's 95% interval of the synthetic indentation fit (t = 1.99 for 87 degrees of freedom).
+  EXPECT_EQ(interval_at_uncertainty(9996.14, 10003.74, 1.91136), "9996.1 .. 10003.7");
+  EXPECT_EQ(interval_at_uncertainty(0.000729, 0.000849, 3.0e-5), "(7.29 .. 8.49)e-4");
+  // An interval across zero: its lower end negative, its digits those of the uncertainty.
+  EXPECT_EQ(interval_at_uncertainty(-68.9, 103.2, 43.0), "-69 .. 103");
+  EXPECT_EQ(interval_at_uncertainty(1.0, 2.0, 0.0), "1 .. 2");
+}
+
 }  // namespace
 }  // namespace contactcal

@@ -181,33 +181,68 @@ double parse_quantity(std::string_view text, std::string_view si_unit, std::stri
   return (to_si(value, given) - expected.offset) / expected.factor;
 }
 
-std::string with_uncertainty(double value, double uncertainty, std::string_view plus_minus) {
-  std::ostringstream out;
-  if (!(uncertainty > 0.0 && std::isfinite(uncertainty) && std::isfinite(value))) {
-    out << std::setprecision(4) << value << " " << plus_minus << " n/a";
-    return out.str();
-  }
+namespace {
+
+// Where numbers measured to an uncertainty end: a shared power of ten and the decimal places.
+struct Place {
+  int exponent = 0;
+  int decimals = 0;
+};
+
+Place place_of(double magnitude, double uncertainty) {
+  Place place;
   // A shared power of ten where fixed notation would be hard to read.
-  const double magnitude = std::max(std::abs(value), uncertainty);
-  const int exponent = magnitude < 1e-2 || magnitude >= 1e6
-                           ? static_cast<int>(std::floor(std::log10(magnitude)))
-                           : 0;
-  const double scale = std::pow(10.0, -exponent);
-  double v = value * scale, u = uncertainty * scale;
+  if (magnitude < 1e-2 || magnitude >= 1e6)
+    place.exponent = static_cast<int>(std::floor(std::log10(magnitude)));
+  const double u = uncertainty * std::pow(10.0, -place.exponent);
   // JCGM 100:2008 Sec. 7.2.6: two significant digits of the uncertainty set the last place shown.
-  int decimals = 1 - static_cast<int>(std::floor(std::log10(u)));
+  place.decimals = 1 - static_cast<int>(std::floor(std::log10(u)));
   // 0.0996 rounds to 0.100 at three decimals: two significant digits are 0.10.
-  if (std::round(u * std::pow(10.0, decimals)) >= 100.0) --decimals;
-  // Rounded at that place here, not only by the stream: places left of the point are printed
-  // whole ("123500 ± 3400"), and a value that rounds to zero reads 0, not -0.00.
-  const double place = std::pow(10.0, -decimals);
-  v = std::round(v / place) * place + 0.0;
-  if (decimals < 0) u = std::round(u / place) * place;
-  out << std::fixed << std::setprecision(std::clamp(decimals, 0, 15));
-  if (exponent != 0) out << "(";
-  out << v << " " << plus_minus << " " << u;
-  if (exponent != 0) out << ")e" << exponent;
+  if (std::round(u * std::pow(10.0, place.decimals)) >= 100.0) --place.decimals;
+  return place;
+}
+
+// x rounded at `place`, without the power of ten. Rounded here, not only by the stream: places
+// left of the point are printed whole ("123500"), and a value that rounds to zero reads 0, not
+// -0.00.
+std::string digits_at(double x, Place place) {
+  const double unit = std::pow(10.0, -place.decimals);
+  const double rounded = std::round(x * std::pow(10.0, -place.exponent) / unit) * unit + 0.0;
+  std::ostringstream out;
+  out << std::fixed << std::setprecision(std::clamp(place.decimals, 0, 15)) << rounded;
   return out.str();
+}
+
+std::string with_power(const std::string& text, Place place) {
+  return place.exponent == 0 ? text : "(" + text + ")e" + std::to_string(place.exponent);
+}
+
+bool usable(double uncertainty) {
+  return uncertainty > 0.0 && std::isfinite(uncertainty);
+}
+
+std::string significant(double x) {
+  std::ostringstream out;
+  out << std::setprecision(4) << x;
+  return out.str();
+}
+
+}  // namespace
+
+std::string with_uncertainty(double value, double uncertainty, std::string_view plus_minus) {
+  if (!usable(uncertainty) || !std::isfinite(value))
+    return significant(value) + " " + std::string(plus_minus) + " n/a";
+  const Place place = place_of(std::max(std::abs(value), uncertainty), uncertainty);
+  return with_power(
+      digits_at(value, place) + " " + std::string(plus_minus) + " " + digits_at(uncertainty, place),
+      place);
+}
+
+std::string interval_at_uncertainty(double low, double high, double uncertainty) {
+  if (!usable(uncertainty) || !std::isfinite(low) || !std::isfinite(high))
+    return significant(low) + " .. " + significant(high);
+  const Place place = place_of(std::max({std::abs(low), std::abs(high), uncertainty}), uncertainty);
+  return with_power(digits_at(low, place) + " .. " + digits_at(high, place), place);
 }
 
 }  // namespace contactcal

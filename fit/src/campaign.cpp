@@ -42,6 +42,54 @@ std::string with_error(double value, double error, const std::string& si_unit) {
          (unit == "1" ? "" : " " + unit);
 }
 
+// The 95% interval in with_error's unit and digits.
+std::string interval_text(double value, double error, double low, double high,
+                          const std::string& si_unit) {
+  const auto [unit, factor] = display_unit(si_unit, std::max(std::abs(value), std::abs(error)));
+  return interval_at_uncertainty(low / factor, high / factor, error / factor) +
+         (unit == "1" ? "" : " " + unit);
+}
+
+// A value in a readable unit, four significant digits (rmse).
+std::string in_display_unit(double value, const std::string& si_unit) {
+  const auto [unit, factor] = display_unit(si_unit, std::abs(value));
+  return format(value / factor) + (unit == "1" ? "" : " " + unit);
+}
+
+// Correlations of the estimates this strong mean the data fix a combination of the two better
+// than either (the standard errors then overstate how well each is known on its own).
+constexpr double kStrongCorrelation = 0.9;
+
+// Per fit: each parameter with its 95% interval, the residual, and the strongly correlated pairs.
+void write_fit_details(const FitOutput& out, std::ostream& md, std::ostream& html) {
+  const FitResult& r = out.result;
+  md << "\n| parameter | fitted | 95% interval |\n|---|---|---|\n";
+  html << "<table><tr><th>parameter</th><th>fitted</th><th>95% interval</th></tr>\n";
+  for (std::size_t k = 0; k < r.parameters.size(); ++k) {
+    const int i = static_cast<int>(k);
+    const std::string& unit = r.parameters[k].unit;
+    const std::string value = with_error(r.values[i], r.stderrs[i], unit);
+    const std::string interval =
+        interval_text(r.values[i], r.stderrs[i], r.interval_low[i], r.interval_high[i], unit);
+    md << "| " << r.parameters[k].name << " | " << value << " | " << interval << " |\n";
+    html << "<tr><td>" << r.parameters[k].name << "</td><td>" << value << "</td><td>" << interval
+         << "</td></tr>\n";
+  }
+  html << "</table>\n";
+  std::ostringstream summary;
+  summary << "rmse " << in_display_unit(r.rmse, out.y_unit) << ", " << r.dof
+          << " degrees of freedom, AIC " << format(r.aic, 6) << ", BIC " << format(r.bic, 6) << ".";
+  for (int a = 0; a < r.correlation.rows(); ++a)
+    for (int b = a + 1; b < r.correlation.cols(); ++b)
+      if (std::abs(r.correlation(a, b)) >= kStrongCorrelation)
+        summary << " " << r.parameters[static_cast<std::size_t>(a)].name << " and "
+                << r.parameters[static_cast<std::size_t>(b)].name << " are correlated at "
+                << std::fixed << std::setprecision(3) << r.correlation(a, b) << std::defaultfloat
+                << ": the data fix a combination of the two better than either alone.";
+  md << "\n" << summary.str() << "\n";
+  html << "<p>" << summary.str() << "</p>\n";
+}
+
 std::string csv_escape(const std::string& s) {
   if (s.find_first_of(",\"") == std::string::npos) return s;
   std::string out = "\"";
@@ -428,6 +476,7 @@ CampaignSummary run_campaign(const Campaign& campaign, const std::filesystem::pa
     html << "<h3>" << fit.title << "</h3><p><code>" << fit.model << "</code>, " << out.result.n_points
          << " points, " << (out.result.converged ? "converged" : "<b>did not converge</b>") << "</p>\n"
          << "<img src=\"plots/" << fit.name << ".svg\" alt=\"" << fit.name << "\" width=\"800\">\n";
+    write_fit_details(out, md, html);
     for (const auto& note : out.notes) {
       md << "\n" << note << "\n";
       html << "<p>" << note << "</p>\n";

@@ -46,5 +46,8 @@ bool parse_double(std::string_view text, double& value);
 // four significant digits and "± n/a". `plus_minus` is the sign as the output wants it ("±",
 // "&plusmn;", "+-").
 std::string with_uncertainty(double value, double uncertainty, std::string_view plus_minus = "±");
+// An interval [low, high] of a quantity measured to `uncertainty`, in with_uncertainty's digits:
+// "9996.1 .. 10003.7", "(7.30 .. 8.49)e-4".
+std::string interval_at_uncertainty(double low, double high, double uncertainty);
 
 }  // namespace contactcal

@@ -34,9 +34,10 @@ void one_contact_after_another(benchmark::State& state, Evaluate&& evaluate) {
   // perpendicular to the separation (the overlap stays 8.5 nm over 10^8 steps), and all three
   // coordinates at once (the step is opaque to the compiler), as an integrator's position update
   // writes them. Moving x alone (the benchmark before session 28) stored 8 bytes that the next
-  // geometry loaded as 16 with y: a store the load cannot be forwarded from, which holds the load
-  // until the store has retired, after the whole evaluation before it, and so kept successive
-  // evaluations from overlapping: 16 ns more a contact on the AMD VM (docs/performance.md).
+  // geometry loaded as 16 with y: a store the load cannot be forwarded from. As far as the
+  // timings tell (this VM has no counters), the load then waits until the store has retired,
+  // after the whole evaluation before it, so successive evaluations could not overlap: 13..16 ns
+  // more a contact on the AMD VM of sessions 27 and 28 (docs/performance.md, session 28).
   V step(1e-15, -0.5e-15, 0);
   benchmark::DoNotOptimize(step);
   double sink = 0;

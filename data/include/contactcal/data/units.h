@@ -41,7 +41,7 @@ bool parse_double(std::string_view text, double& value);
 // "value ± uncertainty" as a measurement is written (JCGM 100:2008, Sec. 7.2.6): the
 // uncertainty to two significant digits and the value to the same decimal place, so that the
 // text shows as many of the value's digits as the data determine ("9999.9 ± 1.9", "100.011 ±
-// 0.026", "17 ± 43"). Values below 0.01 or from 10^4 in magnitude share a power of ten,
+// 0.026", "17 ± 43"). Values below 0.01 or from 10^6 in magnitude share a power of ten,
 // "(7.89 ± 0.30)e-4". An uncertainty that is not a positive finite number gives the value to
 // four significant digits and "± n/a". `plus_minus` is the sign as the output wants it ("±",
 // "&plusmn;", "+-").

@@ -6,9 +6,9 @@
 #include <sstream>
 
 #include "commands.h"
-#include "contactcal/data/units.h"
 #include "contactcal/contact/error.h"
 #include "contactcal/data/table.h"
+#include "contactcal/data/units.h"
 #include "contactcal/fit/models.h"
 
 namespace contactcal::cli {
@@ -22,11 +22,12 @@ std::string fit_table_text(const FitOutput& output) {
       << std::setw(14) << "stderr" << std::setw(30) << "95% interval" << "  unit\n";
   for (std::size_t k = 0; k < r.parameters.size(); ++k) {
     const int i = static_cast<int>(k);
-    std::ostringstream interval;
-    interval << std::setprecision(5) << "[" << r.interval_low[i] << ", " << r.interval_high[i] << "]";
+    // In the digits the standard error allows (data/units.h), as the report gives it.
+    const std::string interval =
+        interval_at_uncertainty(r.interval_low[i], r.interval_high[i], r.stderrs[i]);
     out << "  " << std::left << std::setw(26) << r.parameters[k].name << std::right
         << std::setprecision(6) << std::setw(14) << r.values[i] << std::setw(14) << r.stderrs[i]
-        << std::setw(30) << interval.str() << "  "
+        << std::setw(30) << interval << "  "
         << (r.parameters[k].unit == "1" ? "(dimensionless)" : r.parameters[k].unit) << "\n";
   }
   out << std::setprecision(6) << "  rmse " << r.rmse << " " << output.y_unit << ", AIC " << r.aic

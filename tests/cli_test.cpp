@@ -329,6 +329,13 @@ TEST(Cli, FitPrintsJsonAndBadDataExitsTwo) {
   EXPECT_NE(run.output.find("\"model\": \"coulomb\""), std::string::npos);
   EXPECT_NE(run.output.find("\"converged\": true"), std::string::npos);
   EXPECT_NE(run.output.find("\"n_points\": 200"), std::string::npos);
+  // The table's 95% intervals in the digits of their standard errors: k1 of the synthetic
+  // indentation curve, 9999.94 +- 1.91 N/m with t = 1.99 (87 degrees of freedom), and delta_max
+  // in SI metres, 100.011 +- 0.026 nm.
+  run = calibrate("fit indent " + sets + "indent_plastic_synthetic.csv");
+  ASSERT_EQ(run.code, 0) << run.output;
+  EXPECT_NE(run.output.find("9996.1 .. 10003.7  N/m"), std::string::npos) << run.output;
+  EXPECT_NE(run.output.find("(0.99960 .. 1.00062)e-7  m"), std::string::npos) << run.output;
   const std::string bad = scratch_dir() + "/bad.csv";
   { std::ofstream(bad) << "normal_load[uN],lateral_force[uN]\n1,2\n2,oops\n3,4\n"; }
   run = calibrate("fit coulomb " + bad);

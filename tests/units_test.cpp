@@ -83,15 +83,19 @@ TEST(Units, ValuesWithUncertaintyShowTheDigitsTheUncertaintyAllows) {
   // No usable uncertainty: four significant digits and n/a.
   EXPECT_EQ(with_uncertainty(5.00012, 0.0), "5 ± n/a");
   EXPECT_EQ(with_uncertainty(12.3456, std::nan("")), "12.35 ± n/a");
+  // Below a double's resolution (an exact fit): the value's 15 digits, not 15 decimals of zeros.
+  EXPECT_EQ(with_uncertainty(1.25, 1e-20), "1.25 ± 1e-20");
+  EXPECT_EQ(with_uncertainty(3.14159265358979, 3e-16), "3.14159265358979 ± 3e-16");
 }
 
-TEST(Units, IntervalsTakeTheirUncertaintysDigits) {
+TEST(Units, IntervalsTakeTheDigitsOfTheirUncertainty) {
   // k1's 95% interval of the synthetic indentation fit (t = 1.99 for 87 degrees of freedom).
   EXPECT_EQ(interval_at_uncertainty(9996.14, 10003.74, 1.91136), "9996.1 .. 10003.7");
   EXPECT_EQ(interval_at_uncertainty(0.000729, 0.000849, 3.0e-5), "(7.29 .. 8.49)e-4");
   // An interval across zero: its lower end negative, its digits those of the uncertainty.
   EXPECT_EQ(interval_at_uncertainty(-68.9, 103.2, 43.0), "-69 .. 103");
   EXPECT_EQ(interval_at_uncertainty(1.0, 2.0, 0.0), "1 .. 2");
+  EXPECT_EQ(interval_at_uncertainty(1.25, 1.25, 1e-20), "1.25 .. 1.25");
 }
 
 }  // namespace

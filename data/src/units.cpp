@@ -221,10 +221,16 @@ bool usable(double uncertainty) {
   return uncertainty > 0.0 && std::isfinite(uncertainty);
 }
 
-std::string significant(double x) {
+std::string significant(double x, int digits = 4) {
   std::ostringstream out;
-  out << std::setprecision(4) << x;
+  out << std::setprecision(digits) << x;
   return out.str();
+}
+
+// An uncertainty below a double's resolution of the value (an exact fit's): its place would lie
+// past the digits a double holds, so the value gets all 15 that are meaningful.
+bool below_resolution(double magnitude, double uncertainty) {
+  return uncertainty < 1e-14 * magnitude;
 }
 
 }  // namespace
@@ -232,7 +238,11 @@ std::string significant(double x) {
 std::string with_uncertainty(double value, double uncertainty, std::string_view plus_minus) {
   if (!usable(uncertainty) || !std::isfinite(value))
     return significant(value) + " " + std::string(plus_minus) + " n/a";
-  const Place place = place_of(std::max(std::abs(value), uncertainty), uncertainty);
+  const double magnitude = std::max(std::abs(value), uncertainty);
+  if (below_resolution(magnitude, uncertainty))
+    return significant(value, 15) + " " + std::string(plus_minus) + " " +
+           significant(uncertainty, 2);
+  const Place place = place_of(magnitude, uncertainty);
   return with_power(
       digits_at(value, place) + " " + std::string(plus_minus) + " " + digits_at(uncertainty, place),
       place);
@@ -241,7 +251,10 @@ std::string with_uncertainty(double value, double uncertainty, std::string_view 
 std::string interval_at_uncertainty(double low, double high, double uncertainty) {
   if (!usable(uncertainty) || !std::isfinite(low) || !std::isfinite(high))
     return significant(low) + " .. " + significant(high);
-  const Place place = place_of(std::max({std::abs(low), std::abs(high), uncertainty}), uncertainty);
+  const double magnitude = std::max({std::abs(low), std::abs(high), uncertainty});
+  if (below_resolution(magnitude, uncertainty))
+    return significant(low, 15) + " .. " + significant(high, 15);
+  const Place place = place_of(magnitude, uncertainty);
   return with_power(digits_at(low, place) + " .. " + digits_at(high, place), place);
 }
 

@@ -35,25 +35,28 @@ std::string format(double value, int digits = 4) {
   return out.str();
 }
 
+// The text after a number in `unit`: nothing for a dimensionless one.
+std::string unit_suffix(const std::string& unit) {
+  return unit == "1" ? "" : " " + unit;
+}
+
 // "value +- stderr unit" in a readable unit, with the digits the standard error allows.
 std::string with_error(double value, double error, const std::string& si_unit) {
   const auto [unit, factor] = display_unit(si_unit, std::max(std::abs(value), std::abs(error)));
-  return with_uncertainty(value / factor, error / factor, "&plusmn;") +
-         (unit == "1" ? "" : " " + unit);
+  return with_uncertainty(value / factor, error / factor, "&plusmn;") + unit_suffix(unit);
 }
 
 // The 95% interval in with_error's unit and digits.
 std::string interval_text(double value, double error, double low, double high,
                           const std::string& si_unit) {
   const auto [unit, factor] = display_unit(si_unit, std::max(std::abs(value), std::abs(error)));
-  return interval_at_uncertainty(low / factor, high / factor, error / factor) +
-         (unit == "1" ? "" : " " + unit);
+  return interval_at_uncertainty(low / factor, high / factor, error / factor) + unit_suffix(unit);
 }
 
 // A value in a readable unit, four significant digits (rmse).
 std::string in_display_unit(double value, const std::string& si_unit) {
   const auto [unit, factor] = display_unit(si_unit, std::abs(value));
-  return format(value / factor) + (unit == "1" ? "" : " " + unit);
+  return format(value / factor) + unit_suffix(unit);
 }
 
 // Correlations of the estimates this strong mean the data fix a combination of the two better

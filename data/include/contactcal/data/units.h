@@ -43,7 +43,9 @@ bool parse_double(std::string_view text, double& value);
 // text shows as many of the value's digits as the data determine ("9999.9 ± 1.9", "100.011 ±
 // 0.026", "17 ± 43"). Values below 0.01 or from 10^6 in magnitude share a power of ten,
 // "(7.89 ± 0.30)e-4". An uncertainty that is not a positive finite number gives the value to
-// four significant digits and "± n/a". `plus_minus` is the sign as the output wants it ("±",
+// four significant digits and "± n/a"; one below a double's resolution of the value (under
+// 1e-14 of it, an exact fit's) gives the value to 15 significant digits and the uncertainty to 2.
+// `plus_minus` is the sign as the output wants it ("±",
 // "&plusmn;", "+-").
 std::string with_uncertainty(double value, double uncertainty, std::string_view plus_minus = "±");
 // An interval [low, high] of a quantity measured to `uncertainty`, in with_uncertainty's digits:

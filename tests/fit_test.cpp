@@ -5,15 +5,17 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <fstream>
 #include <limits>
 #include <numbers>
 #include <random>
+#include <sstream>
 
 #include "contactcal/data/parameter_file.h"
-#include "contactcal/fit/models.h"
 #include "contactcal/experiments/friction_loop.h"
 #include "contactcal/experiments/indent.h"
 #include "contactcal/experiments/sinter.h"
+#include "contactcal/fit/models.h"
 #include "contactcal/fit/residuals.h"
 #include "test_helpers.h"
 
@@ -109,6 +111,73 @@ TEST(FitTable2, RoughnessFitReproducesThePrintedCoefficientsAndContainsTheChapte
     EXPECT_GE(chapter[k], r.interval_low[k]) << r.parameters[k].name;
     EXPECT_LE(chapter[k], r.interval_high[k]) << r.parameters[k].name;
   }
+}
+
+// The bundled colloid probe on fused quartz (Fig. 6), drawn with E* = 36.556482 GPa for R = 9 um
+// (its header) and a scatter of 5 uN (0.5% of 1 mN).
+std::string fused_quartz_with(const std::string& metadata) {
+  std::ifstream in(std::string(CONTACTCAL_SOURCE_DIR) + "/data/sets/indent_fused_quartz.csv");
+  std::stringstream text;
+  text << in.rdbuf();
+  std::string csv = text.str();
+  const std::string radius_line = "# radius[um]: 9\n";
+  const std::size_t at = csv.find(radius_line);
+  EXPECT_NE(at, std::string::npos);
+  csv.replace(at, radius_line.size(), metadata);
+  const std::string path = ::testing::TempDir() + "fused_quartz_" +
+                           std::to_string(std::hash<std::string>{}(metadata)) + ".csv";
+  std::ofstream(path) << csv;
+  return path;
+}
+
+TEST(FitHertz, TheProbeOnFusedQuartzGivesTheModulusOrTheRadiusOfItsHeader) {
+  // E* with R fixed: the generating 36.556482 GPa within three standard errors, and the rmse
+  // the drawn scatter of 5 uN within 30% (58 degrees of freedom: the rmse scatters by 9%).
+  const FitOutput modulus = fit_bundled("hertz", "indent_fused_quartz.csv");
+  ASSERT_TRUE(modulus.result.converged);
+  ASSERT_EQ(modulus.result.parameters.front().name, "effective_modulus");
+  const double e = modulus.result.values[0], e_stderr = modulus.result.stderrs[0];
+  EXPECT_LT(std::abs(e - 36.556482e9), 3.0 * e_stderr);
+  EXPECT_NEAR(modulus.result.rmse / 5e-6, 1.0, 0.3);
+  // R with E* fixed at the generating value: the law holds E* sqrt(R) alone, so the fit finds the
+  // same product, R = 9 um (E*_fit / E*)^2, with twice E*'s relative error. Both fits stop at
+  // Ceres's tolerances on the same data: 1e-9 relative (3e-12 measured).
+  FitSettings settings;
+  const FitOutput radius = fit_model(
+      "hertz", {read_table(fused_quartz_with("# effective_modulus[GPa]: 36.556482\n"))}, settings);
+  ASSERT_TRUE(radius.result.converged);
+  ASSERT_EQ(radius.result.parameters.front().name, "radius");
+  const double ratio = e / 36.556482e9;
+  EXPECT_NEAR(radius.result.values[0] / (9e-6 * ratio * ratio), 1.0, 1e-9);
+  EXPECT_NEAR((radius.result.stderrs[0] / radius.result.values[0]) / (2.0 * e_stderr / e), 1.0,
+              1e-9);
+  EXPECT_LT(std::abs(radius.result.values[0] - 9e-6), 3.0 * radius.result.stderrs[0]);
+  // E* from the chapter's materials (E = 71 GPa, nu = 0.17 for both bodies): E/(2(1 - nu^2)) =
+  // 36.5565 GPa: the radius scales as 1 / E*^2, as above.
+  const FitOutput from_materials =
+      fit_model("hertz",
+                {read_table(fused_quartz_with(
+                    "# particle_youngs_modulus[GPa]: 71\n# particle_poisson_ratio[1]: "
+                    "0.17\n# substrate_youngs_modulus[GPa]: 71\n"
+                    "# substrate_poisson_ratio[1]: 0.17\n"))},
+                settings);
+  ASSERT_TRUE(from_materials.result.converged);
+  const double e_materials = 71e9 / (2.0 * (1.0 - 0.17 * 0.17));
+  EXPECT_NEAR(from_materials.result.values[0] /
+                  (radius.result.values[0] * std::pow(36.556482e9 / e_materials, 2)),
+              1.0, 1e-9);
+  // Both given: the radius is the fixed one, and the note compares the fit with the given E*.
+  const FitOutput both = fit_model(
+      "hertz",
+      {read_table(fused_quartz_with("# radius[um]: 9\n# effective_modulus[GPa]: 36.556482\n"))},
+      settings);
+  ASSERT_EQ(both.result.parameters.front().name, "effective_modulus");
+  EXPECT_EQ(both.result.values[0], e);
+  ASSERT_EQ(both.notes.size(), 1u);
+  EXPECT_NE(both.notes[0].find("E* from metadata effective_modulus: 36.5565 GPa, fitted / that = " +
+                               detail::format_number(e / 36.556482e9)),
+            std::string::npos)
+      << both.notes[0];
 }
 
 TEST(FitReplay, FrictionLoopRecoversStiffnessAndFriction) {
@@ -285,6 +354,8 @@ TEST(FitGradients, AutomaticDerivativesOfEveryClosedFormAgreeWithNumericDifferen
   expect_gradient_agrees<3>(RoughnessResidual{&rms, &value}, {3e-4, 6e-4, 1.1e-9}, 0);
   const std::vector<double> depth = {20e-9}, force = {1e-4};
   expect_gradient_agrees<3>(HertzResidual<true>{&depth, &force, 9e-6}, {3.6e10, 1e-9, 1e-6}, 0);
+  expect_gradient_agrees<3>(HertzResidual<true>{&depth, &force, 3.6e10, true}, {9e-6, 1e-9, 1e-6},
+                            0);
   const std::vector<double> time = {60.0}, neck = {4e-7};
   expect_gradient_agrees<2>(SinterClosedResidual<false>{&time, &neck, 1.5e-6, 2.5e-7}, {666.0, 1.0}, 0);
   expect_gradient_agrees<1>(SinterClosedResidual<true>{&time, &neck, 1.5e-6, 2.5e-7}, {666.0}, 0);

@@ -159,6 +159,7 @@ Table parse_lines(io::LineReader& reader, const std::string& source, const Colum
     if (!parse_cell(entry.value, dialect, number))
       throw InputError(not_a_number(entry.where + ": metadata " + entry.key, entry.value, dialect));
     table.metadata_si[entry.key] = to_si(number, entry.unit);
+    table.metadata_unit[entry.key] = entry.unit;
   };
   while (char* text = reader.next_line()) {
     const int line = static_cast<int>(reader.get_file_line());
@@ -306,10 +307,21 @@ double Table::metadata_number(const std::string& key, const std::string& si_unit
                               std::optional<double> fallback) const {
   const auto it = metadata_si.find(key);
   if (it == metadata_si.end()) {
+    const auto written = metadata_line.find(key);
+    // "# radius: 9" is a comment to the reader, but a number of unknown unit to the fit.
+    if (written != metadata_line.end())
+      throw InputError(source + ":" + std::to_string(written->second) + ":1: metadata " + key +
+                       " has no unit: expected \"# " + key + "[UNIT]: VALUE\" with " + si_unit +
+                       " or a prefixed unit");
     if (fallback) return *fallback;
     throw InputError(source + ": missing metadata line \"# " + key + "[UNIT]: VALUE\" (" + si_unit +
                      " or a prefixed unit)");
   }
+  // A radius in GPa would otherwise be taken as 9e9 m without a word.
+  const Unit& unit = metadata_unit.at(key);
+  if (!same_dimension(unit, parse_unit(si_unit)))
+    throw InputError(source + ":" + std::to_string(metadata_line.at(key)) + ":1: metadata " + key +
+                     " [" + unit.text + "] must have the dimension of " + si_unit);
   return it->second;
 }
 

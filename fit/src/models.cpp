@@ -385,40 +385,93 @@ FitOutput fit_roughness(const Table& table, const FitSettings& settings) {
   return out;
 }
 
-
+// Hertz's law determines E* sqrt(R) alone: the metadata say which of the two is known. With the
+// probe's radius (`radius`) the fit gives E*; with E* (`effective_modulus`, or both bodies'
+// materials, particle_ and substrate_youngs_modulus and _poisson_ratio) it gives the radius, as
+// a nanoindenter's tip is calibrated on fused quartz of known modulus.
 FitOutput fit_hertz(const Table& table, const FitSettings& settings) {
   const auto& depth = table.require("displacement", "m");
   const auto& load = table.require("normal_load", "N");
-  const double radius = table.metadata_number("radius", "m");
+  const auto given = [&](const std::string& key) { return table.metadata_line.count(key) > 0; };
+  // E* as the metadata give it, if they do: the fixed value of a radius fit, else a comparison.
+  const bool modulus_given = given("effective_modulus") || given("particle_youngs_modulus") ||
+                             given("substrate_youngs_modulus");
+  const std::string modulus_source =
+      given("effective_modulus") ? "metadata effective_modulus" : "the materials' metadata";
+  const auto known_modulus = [&] {
+    const double e = given("effective_modulus") ? table.metadata_number("effective_modulus", "Pa")
+                                                : material_modulus(table, "substrate");
+    if (!(e > 0.0))
+      throw InputError(table.source + ": hertz: E* from " + modulus_source +
+                       ": expected > 0, found " + detail::format_number(e) + " Pa");
+    return e;
+  };
+  // The radius, when given, is the fixed one (a file may carry the materials as well).
+  const bool fits_radius = !given("radius") && modulus_given;
+  if (!given("radius") && !fits_radius)
+    throw InputError(
+        table.source +
+        ": hertz: missing metadata: the probe's radius "
+        "(\"# radius[um]: 9\") to fit E*, or E* (\"# effective_modulus[GPa]: 36.6\", "
+        "or particle_ and substrate_youngs_modulus and _poisson_ratio) to fit the radius");
+  const double fixed = fits_radius ? known_modulus() : table.metadata_number("radius", "m");
+  if (!(fixed > 0.0))
+    throw InputError(table.source + ":" + std::to_string(table.metadata_line.at("radius")) +
+                     ":1: hertz: expected a radius > 0, found " + detail::format_number(fixed) +
+                     " m");
   const std::size_t count = settings.pull_off ? 3 : 2;
   require_points(table, count, "hertz");
-  // Start: E* from the largest point with no offset.
+  // Start: E* sqrt(R) from the largest point with no offset.
   std::size_t top = 0;
   for (std::size_t i = 0; i < load.values.size(); ++i)
     if (load.values[i] > load.values[top]) top = i;
   const double d_top = std::max(depth.values[top], 1e-12);
-  const double e0 = load.values[top] / (4.0 / 3.0 * std::sqrt(radius) * std::pow(d_top, 1.5));
-  std::vector<FitParameter> p = {
-      {"effective_modulus", "Pa", e0 > 0 ? e0 : 1e9, 0.0, kInfinity, "E* of Hertz's law"},
-      {"contact_offset", "m", 1e-3 * d_top, -kInfinity, kInfinity, "displacement at first contact"}};
+  const double product = load.values[top] / (4.0 / 3.0 * std::pow(d_top, 1.5));
+  std::vector<FitParameter> p;
+  if (fits_radius) {
+    const double r0 = product > 0 ? std::pow(product / fixed, 2) : 1e-6;
+    // The lower bound above zero: sqrt(R) has no derivative at R = 0.
+    p.push_back({"radius", "m", r0, 1e-12, kInfinity, "probe radius R of Hertz's law"});
+  } else {
+    const double e0 = product / std::sqrt(fixed);
+    p.push_back(
+        {"effective_modulus", "Pa", e0 > 0 ? e0 : 1e9, 0.0, kInfinity, "E* of Hertz's law"});
+  }
+  p.push_back({"contact_offset", "m", 1e-3 * d_top, -kInfinity, kInfinity,
+               "displacement at first contact"});
   if (settings.pull_off)
     p.push_back({"f_pull", "N", 1e-3 * load.values[top], -kInfinity, kInfinity, "DMT pull-off"});
   FitProblem problem("hertz", p, table.rows(), load.sigma);
   if (settings.pull_off)
-    problem.add_points<3>(HertzResidual<true>{&depth.values, &load.values, radius});
+    problem.add_points<3>(HertzResidual<true>{&depth.values, &load.values, fixed, fits_radius});
   else
-    problem.add_points<2>(HertzResidual<false>{&depth.values, &load.values, radius});
+    problem.add_points<2>(HertzResidual<false>{&depth.values, &load.values, fixed, fits_radius});
   FitOutput out;
   out.result = problem.solve(settings.options);
   out.set_axes("displacement", "m", "normal_load", "N");
   out.series.push_back(data_series(data_label(table), depth, load));
   const Eigen::VectorXd v = out.result.values;
+  const double modulus_root_radius =
+      fits_radius ? fixed * std::sqrt(v[0]) : v[0] * std::sqrt(fixed);
   const double d_max = *std::max_element(depth.values.begin(), depth.values.end());
   out.series.push_back(model_series("Hertz", 0.0, d_max, [=](double x) {
     const double d = x - v[1];
-    return (d > 0 ? 4.0 / 3.0 * v[0] * std::sqrt(radius) * std::pow(d, 1.5) : 0.0) -
+    return (d > 0 ? 4.0 / 3.0 * modulus_root_radius * std::pow(d, 1.5) : 0.0) -
            (v.size() > 2 ? v[2] : 0.0);
   }));
+  if (fits_radius) {
+    out.notes.push_back("the radius fitted with E* = " + detail::format_number(fixed * 1e-9) +
+                        " GPa fixed (" + modulus_source + ")");
+  } else {
+    std::string note = "E* fitted with the radius R = " + detail::format_number(fixed * 1e6) +
+                       " um fixed (metadata radius)";
+    if (modulus_given) {
+      const double expected = known_modulus();
+      note += "; E* from " + modulus_source + ": " + detail::format_number(expected * 1e-9) +
+              " GPa, fitted / that = " + detail::format_number(v[0] / expected);
+    }
+    out.notes.push_back(note);
+  }
   return out;
 }
 

@@ -34,6 +34,7 @@ struct Table {
   std::string source;                            // the file name
   std::map<std::string, std::string> metadata;   // "# key: value" lines, text as written
   std::map<std::string, double> metadata_si;     // "# key[unit]: number" lines, in SI
+  std::map<std::string, Unit> metadata_unit;     // the unit each of those was written in
   std::map<std::string, int> metadata_line;      // line of each key, for messages
   std::vector<TableColumn> columns;
   std::vector<int> row_lines;                    // the file line of each row
@@ -44,7 +45,7 @@ struct Table {
   // and the header otherwise.
   const TableColumn& require(const std::string& name, const std::string& si_unit) const;
   // A number from the metadata (in SI, dimension of si_unit), or the fallback; InputError if it is
-  // required and missing.
+  // required and missing, if its line gives no unit, or if its unit is not of si_unit's dimension.
   double metadata_number(const std::string& key, const std::string& si_unit,
                          std::optional<double> fallback = std::nullopt) const;
   // "FILE:LINE:COLUMN" of a value of `column` in row `row`.

@@ -58,17 +58,20 @@ struct RoughnessResidual {
 };
 
 // Hertz (Johnson 1985 Eq. 4.22) with a contact offset and an optional DMT pull-off:
-// F = (4/3) E* sqrt(R) (delta - delta_0)^(3/2) - f_pull for delta > delta_0.
+// F = (4/3) E* sqrt(R) (delta - delta_0)^(3/2) - f_pull for delta > delta_0. E* and R enter only
+// as E* sqrt(R): p[0] is E* with R `fixed`, or (fits_radius) R with E* `fixed`.
 template <bool PullOff>
 struct HertzResidual {
   const std::vector<double>* depth;
   const std::vector<double>* load;
-  double radius;
+  double fixed;  // R [m], or E* [Pa] when fits_radius
+  bool fits_radius = false;
   template <class T>
   bool operator()(const T* p, std::size_t i, T* r) const {
     using std::sqrt;
     const T d = (*depth)[i] - p[1];
-    T f = d > 0.0 ? T(4.0 / 3.0) * p[0] * std::sqrt(radius) * d * sqrt(d) : T(0.0);
+    const T modulus_root_radius = fits_radius ? T(fixed * sqrt(p[0])) : T(p[0] * std::sqrt(fixed));
+    T f = d > 0.0 ? T(4.0 / 3.0) * modulus_root_radius * d * sqrt(d) : T(0.0);
     if constexpr (PullOff) f -= p[2];
     r[0] = f - (*load)[i];
     return true;

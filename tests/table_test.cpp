@@ -33,6 +33,24 @@ TEST(Table, ReadsUnitsSigmaColumnsAndMetadataInSi) {
   EXPECT_EQ(t.find("lateral_force_sigma"), nullptr);  // attached, not a column of its own
 }
 
+TEST(Table, MetadataNumbersAreCheckedForTheirUnitAndForASecondValue) {
+  const std::string rows = "displacement[nm],normal_load[uN]\n1,1\n2,3\n3,5\n";
+  // A radius in GPa is refused, not taken as 9e9 m; a radius without a unit is no number.
+  EXPECT_EQ(error_of("# radius[GPa]: 9\n" + rows, "hertz"),
+            "data.csv:1:1: metadata radius [GPa] must have the dimension of m");
+  EXPECT_EQ(error_of("# radius: 9\n" + rows, "hertz"),
+            "data.csv:1:1: metadata radius has no unit: expected \"# radius[UNIT]: VALUE\" with m "
+            "or a prefixed unit");
+  // A second, different value is refused; the same value in another unit is not, though
+  // 1.1 nm and 1.1e-9 m differ in their last bit once converted (1.1 x 1e-9 rounds up).
+  EXPECT_EQ(error_of("# radius[um]: 9\n# radius[um]: 10\n" + rows),
+            "data.csv:2:1: metadata radius is given again, as 10 um (line 1: 9 um): expected one "
+            "value");
+  const Table t = parse_table("# gap[nm]: 1.1\n# gap[m]: 1.1e-9\n" + rows, "data.csv");
+  EXPECT_NE(1.1 * 1e-9, 1.1e-9);
+  EXPECT_NEAR(t.metadata_number("gap", "m"), 1.1e-9, 1e-24);
+}
+
 // The same two rows written the three ways spreadsheets and instruments export tables: each must
 // give the values of the comma-separated original to the ulp (the decimal comma is read as the
 // point it stands for, so the parsed doubles are the same).

@@ -152,13 +152,25 @@ Table parse_lines(io::LineReader& reader, const std::string& source, const Colum
   struct PendingNumber {
     std::string key, value, where;
     Unit unit;
+    int line = 0;
   };
   std::vector<PendingNumber> pending;
+  std::map<std::string, PendingNumber> first_number;  // each key's first line, for a repeat
   auto set_number = [&](const PendingNumber& entry) {
     double number = 0.0;
     if (!parse_cell(entry.value, dialect, number))
       throw InputError(not_a_number(entry.where + ": metadata " + entry.key, entry.value, dialect));
-    table.metadata_si[entry.key] = to_si(number, entry.unit);
+    const double si = to_si(number, entry.unit);
+    // Two values for one quantity: the fit would take one of them without a word. The same value
+    // in two units (9 um, 9000 nm) may differ in its last bits after conversion.
+    const auto [first, added] = first_number.emplace(entry.key, entry);
+    const double before = added ? si : table.metadata_si.at(entry.key);
+    if (!(std::abs(si - before) <= 1e-12 * std::abs(before)))
+      throw InputError(at(entry.line, 1) + ": metadata " + entry.key + " is given again, as " +
+                       entry.value + " " + entry.unit.text + " (line " +
+                       std::to_string(first->second.line) + ": " + first->second.value + " " +
+                       first->second.unit.text + "): expected one value");
+    table.metadata_si[entry.key] = si;
     table.metadata_unit[entry.key] = entry.unit;
   };
   while (char* text = reader.next_line()) {
@@ -174,7 +186,7 @@ Table parse_lines(io::LineReader& reader, const std::string& source, const Colum
       if (key_field.find('[') != std::string::npos) {
         const auto [key, unit_text] = split_name_unit(key_field, at(line, 1));
         PendingNumber entry{key, value, at(line, static_cast<int>(content.find(':')) + 2),
-                            parse_unit(unit_text, at(line, 1) + ": metadata " + key)};
+                            parse_unit(unit_text, at(line, 1) + ": metadata " + key), line};
         if (header_seen)
           set_number(entry);
         else

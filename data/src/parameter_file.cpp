@@ -1,11 +1,13 @@
 #include "contactcal/data/parameter_file.h"
 
-#include "contactcal/data/json_document.h"
-#include "contactcal/data/units.h"
-
 #include <fstream>
 #include <nlohmann/json.hpp>
+#include <set>
 #include <sstream>
+#include <vector>
+
+#include "contactcal/data/json_document.h"
+#include "contactcal/data/units.h"
 
 namespace contactcal {
 
@@ -26,7 +28,11 @@ double read_number(const json& value, const std::string& where, double* stderr_o
     if (value.contains("stderr")) {
       if (!value["stderr"].is_number())
         throw InputError(where + ".stderr: expected a number, found " + type_name(value["stderr"]));
-      if (stderr_out) *stderr_out = value["stderr"].get<double>();
+      const double error = value["stderr"].get<double>();
+      if (!(error >= 0.0))
+        throw InputError(where + ".stderr: expected a standard error >= 0, found " +
+                         detail::format_number(error));
+      if (stderr_out) *stderr_out = error;
     }
     return value["value"].get<double>();
   }
@@ -84,8 +90,46 @@ std::string text_position(const std::string& text, std::size_t byte) {
 
 
 nlohmann::json parse_json_document(const std::string& text, const std::string& source) {
+  // A key given twice in one object: JSON readers keep one of the values (nlohmann the last), so
+  // {"stiffness": 10, "stiffness": 20} would run with 20 without a word.
+  struct Open {
+    bool is_object = false;
+    std::string name, key;  // the object's own name; its last key
+    std::set<std::string> keys;
+  };
+  std::vector<Open> open_values;
+  const auto name_of_next = [&] {
+    if (open_values.empty()) return std::string();
+    return open_values.back().is_object ? open_values.back().key : open_values.back().name + "[]";
+  };
+  const json::parser_callback_t refuse_repeated_keys = [&](int, json::parse_event_t event,
+                                                           json& parsed) {
+    switch (event) {
+      case json::parse_event_t::object_start:
+      case json::parse_event_t::array_start:
+        open_values.push_back({event == json::parse_event_t::object_start, name_of_next(), {}, {}});
+        break;
+      case json::parse_event_t::object_end:
+      case json::parse_event_t::array_end:
+        if (!open_values.empty()) open_values.pop_back();
+        break;
+      case json::parse_event_t::key: {
+        Open& object = open_values.back();
+        object.key = parsed.get<std::string>();
+        if (!object.keys.insert(object.key).second)
+          throw InputError(
+              source + ": the key \"" + object.key + "\" appears twice in " +
+              (object.name.empty() ? "the top-level object" : "\"" + object.name + "\"") +
+              ": expected each key once (a JSON reader keeps only one of the values)");
+        break;
+      }
+      case json::parse_event_t::value:
+        break;
+    }
+    return true;
+  };
   try {
-    return json::parse(text);
+    return json::parse(text, refuse_repeated_keys);
   } catch (const json::parse_error& error) {
     std::string message = error.what();
     if (auto p = message.find("syntax error"); p != std::string::npos) message = message.substr(p);

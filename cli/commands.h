@@ -4,6 +4,7 @@
 #include <CLI/CLI.hpp>
 #include <functional>
 #include <string>
+#include <utility>
 #include <vector>
 
 namespace contactcal::cli {
@@ -20,5 +21,9 @@ void add_bed_command(CLI::App& app, Action& action);
 
 // Prints `text` to stdout, or writes it atomically to `path` when one is given.
 void emit(const std::string& text, const std::string& path);
+// InputError unless `output` (empty: standard output) is none of `inputs`, each an option name
+// and the file it named: an input is never overwritten (-o P.json had replaced the parameters).
+void refuse_output_over_input(const std::string& output,
+                              const std::vector<std::pair<std::string, std::string>>& inputs);
 
 }  // namespace contactcal::cli

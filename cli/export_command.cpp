@@ -47,6 +47,7 @@ void add_export_command(CLI::App& app, Action& action) {
       const NamedValues settings = options->deck == "rolling"
                                        ? protocol_settings<RollingConfig>(rest, overrides)
                                        : protocol_settings<ImpactConfig>(rest, overrides);
+      refuse_output_over_input(options->output, {{"--params", options->params}});
       const ParameterSet parameters = read_parameter_file(options->params, overrides);
       const ExportTarget target = export_target(options->target);
       ExportResult result;

@@ -1,4 +1,5 @@
 // calibrate simulate PROTOCOL --params P.json [--indenter I.json] [--set NAME=VALUE ...] [-o out.csv]
+#include <filesystem>
 #include <iomanip>
 #include <iostream>
 #include <memory>
@@ -25,6 +26,23 @@ void emit(const std::string& text, const std::string& path) {
     std::cout << text;
   else
     write_file_atomically(path, text);
+}
+
+void refuse_output_over_input(const std::string& output,
+                              const std::vector<std::pair<std::string, std::string>>& inputs) {
+  if (output.empty()) return;
+  for (const auto& [option, input] : inputs) {
+    if (input.empty()) continue;
+    std::error_code status;
+    const bool same =
+        std::filesystem::exists(output, status)
+            ? std::filesystem::equivalent(output, input, status)
+            : std::filesystem::weakly_canonical(std::filesystem::absolute(output), status) ==
+                  std::filesystem::weakly_canonical(std::filesystem::absolute(input), status);
+    if (same && !status)
+      throw InputError("-o " + output + " is the input " + option + " " + input +
+                       ": choose another output file (an input is never overwritten)");
+  }
 }
 
 namespace {
@@ -83,6 +101,8 @@ void add_protocol(CLI::App& simulate, const std::string& name, const std::string
       std::vector<std::string> overrides;
       const NamedValues settings = protocol_settings<Config>(options->sets, overrides);
       const Config config = configure<Config>(settings, "protocol");
+      refuse_output_over_input(options->output,
+                               {{"--params", options->params}, {"--indenter", options->indenter}});
       ProtocolInputs inputs;
       inputs.parameters = read_parameter_file(options->params, overrides);
       inputs.indenter = options->indenter.empty()

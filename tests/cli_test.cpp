@@ -73,6 +73,35 @@ TEST(Cli, SimulateImpactWritesACsvWithUnitsAndPrintsResults) {
             "s],spin_y[rad/s],plastic_overlap[m]");
 }
 
+// An input is never overwritten: -o naming a parameter file, however spelled (another path to
+// it, a link to it), is refused before anything is written, and the file keeps its bytes.
+TEST(Cli, SimulateAndExportRefuseToWriteOverTheirInputs) {
+  const std::string dir = scratch_dir();
+  const std::string params = dir + "/own_params.json", link = dir + "/link_to_params.json";
+  std::filesystem::copy_file(kParams, params, std::filesystem::copy_options::overwrite_existing);
+  std::filesystem::remove(link);
+  std::filesystem::create_symlink(params, link);
+  const auto bytes = [&] {
+    std::ifstream in(params, std::ios::binary);
+    std::stringstream text;
+    text << in.rdbuf();
+    return text.str();
+  };
+  const std::string before = bytes();
+  const CommandResult rolling = calibrate("simulate rolling --params " + kParams + " --indenter " +
+                                          params + " -o " + dir + "/./own_params.json");
+  EXPECT_EQ(rolling.code, 2) << rolling.output;
+  EXPECT_EQ(rolling.output, "calibrate: error: -o " + dir +
+                                "/./own_params.json is the input "
+                                "--indenter " +
+                                params +
+                                ": choose another output file (an input is never overwritten)\n");
+  const CommandResult exported = calibrate("export --params " + params + " --to lammps -o " + link);
+  EXPECT_EQ(exported.code, 2) << exported.output;
+  EXPECT_EQ(bytes(), before);
+  EXPECT_TRUE(std::filesystem::is_symlink(link));
+}
+
 TEST(Cli, BadInputExitsTwoWithOneMessage) {
   CommandResult run = calibrate("simulate impact --params " + kParams + " --set normal.restitution=2");
   EXPECT_EQ(run.code, 2);
@@ -166,14 +195,26 @@ TEST(Cli, ProtocolSettingsTakeUnitsAndBadOnesExitTwoNamingThem) {
 
 TEST(Cli, RunWritesEveryResultFileAndReplacesThePreviousResultsOnlyAtTheEnd) {
   const std::string out = scratch_dir() + "/contactcal_results";
+  const std::string campaign = std::string(CONTACTCAL_SOURCE_DIR) + "/data/sets/campaign.json";
   std::filesystem::remove_all(out);
-  std::filesystem::create_directories(out);
-  { std::ofstream(out + "/old.txt") << "from an earlier run"; }
-  const CommandResult run = calibrate("run " + std::string(CONTACTCAL_SOURCE_DIR) +
-                                      "/data/sets/campaign.json -o " + out);
+  std::filesystem::create_directories(out + "/plots");
+  // The run replaces the whole folder: one holding a file no run writes is refused untouched.
+  { std::ofstream(out + "/notes.txt") << "the user's"; }
+  const CommandResult refused = calibrate("run " + campaign + " -o " + out);
+  EXPECT_EQ(refused.code, 2) << refused.output;
+  EXPECT_EQ(refused.output, "calibrate: error: " + out +
+                                ": holds notes.txt, which calibrate run does not write; a run "
+                                "replaces the whole folder, so it would be lost: move it "
+                                "elsewhere or choose another -o\n");
+  EXPECT_TRUE(std::filesystem::exists(out + "/notes.txt"));
+  std::filesystem::remove(out + "/notes.txt");
+  // An earlier run's results are replaced, old plots and all.
+  { std::ofstream(out + "/fits.csv") << "from an earlier run"; }
+  { std::ofstream(out + "/plots/gone.svg") << "from an earlier run"; }
+  const CommandResult run = calibrate("run " + campaign + " -o " + out);
   ASSERT_EQ(run.code, 0) << run.output;
   EXPECT_NE(run.output.find("[20/20] neck_replay (sinter_replay)"), std::string::npos) << run.output;
-  EXPECT_FALSE(std::filesystem::exists(out + "/old.txt"));
+  EXPECT_FALSE(std::filesystem::exists(out + "/plots/gone.svg"));
   for (const char* file : {"parameters.json", "fits.csv", "report.md", "report.html",
                            "curves/sliding_untreated.csv", "plots/sliding_untreated.png",
                            "plots/sliding_untreated.svg", "plots/neck_replay.svg"}) {
@@ -273,7 +314,7 @@ TEST(Cli, ReadOnlyOutputPlaceFailsBeforeAnythingIsWritten) {
   const std::string parent = scratch_dir() + "/contactcal_readonly";
   std::filesystem::remove_all(parent);
   std::filesystem::create_directories(parent + "/results");
-  { std::ofstream(parent + "/results/old.txt") << "from an earlier run"; }
+  { std::ofstream(parent + "/results/fits.csv") << "from an earlier run"; }
   std::string prefix;
   if (::geteuid() == 0) {
     prefix = "setpriv --reuid=65534 --regid=65534 --clear-groups ";
@@ -292,7 +333,7 @@ TEST(Cli, ReadOnlyOutputPlaceFailsBeforeAnythingIsWritten) {
   EXPECT_EQ(run.output, "calibrate: failed: cannot write the results beside " + parent +
                             "/results (in " + parent + "/results.partial: Permission denied); " +
                             parent + "/results keeps the previous results unchanged\n");
-  EXPECT_TRUE(std::filesystem::exists(parent + "/results/old.txt"));
+  EXPECT_TRUE(std::filesystem::exists(parent + "/results/fits.csv"));
   EXPECT_FALSE(std::filesystem::exists(parent + "/results.partial"));
   std::filesystem::remove_all(parent);
 }

@@ -257,6 +257,55 @@ struct StagingGuard {
     std::filesystem::remove_all(path, ignored);
   }
 };
+
+// Whether `path` is `folder` or lies inside it (both as the file system resolves them).
+bool is_within(const std::filesystem::path& path, const std::filesystem::path& folder) {
+  std::error_code ignored;
+  const auto inner = std::filesystem::weakly_canonical(std::filesystem::absolute(path), ignored);
+  const auto outer = std::filesystem::weakly_canonical(std::filesystem::absolute(folder), ignored);
+  const auto [end, unused] = std::mismatch(outer.begin(), outer.end(), inner.begin(), inner.end());
+  return end == outer.end();
+}
+
+// What a run writes at the top of its folder: a parameter file carries the run's note.
+bool written_by_a_run(const std::filesystem::directory_entry& entry) {
+  const std::string name = entry.path().filename().string();
+  if (name == "fits.csv" || name == "report.md" || name == "report.html")
+    return entry.is_regular_file();
+  if (name == "curves" || name == "plots") return entry.is_directory();
+  if (entry.path().extension() != ".json" || !entry.is_regular_file()) return false;
+  std::ifstream in(entry.path());
+  std::string head(4096, '\0');
+  in.read(head.data(), static_cast<std::streamsize>(head.size()));
+  head.resize(static_cast<std::size_t>(in.gcount()));
+  return head.find("\"_note\": \"Written by calibrate run") != std::string::npos;
+}
+
+// The run replaces the whole output folder: refused, before any fit, where that would delete an
+// input of the campaign or anything an earlier run did not write there (-o data/sets had
+// replaced the bundled datasets with the results).
+void check_output_folder(const Campaign& campaign, const std::filesystem::path& output) {
+  const std::string where = output.string() + ": ";
+  std::vector<std::filesystem::path> inputs{campaign.source};
+  for (const auto& fit : campaign.fits)
+    inputs.insert(inputs.end(), fit.files.begin(), fit.files.end());
+  for (const auto& file : campaign.parameter_files) inputs.push_back(file.base);
+  for (const auto& input : inputs)
+    if (is_within(input, output))
+      throw InputError(where + "the results folder would hold the input " + input.string() +
+                       ", and a run replaces the whole folder: choose another -o");
+  std::error_code status;
+  if (!std::filesystem::exists(output, status)) return;
+  if (!std::filesystem::is_directory(output, status))
+    throw InputError(where +
+                     "exists and is not a folder: expected a folder for the results "
+                     "(choose another -o)");
+  for (const auto& entry : std::filesystem::directory_iterator(output, status))
+    if (!written_by_a_run(entry))
+      throw InputError(where + "holds " + entry.path().filename().string() +
+                       ", which calibrate run does not write; a run replaces the whole folder, so "
+                       "it would be lost: move it elsewhere or choose another -o");
+}
 }  // namespace
 
 CampaignSummary run_campaign(const Campaign& campaign, const std::filesystem::path& output,
@@ -267,6 +316,7 @@ CampaignSummary run_campaign(const Campaign& campaign, const std::filesystem::pa
       throw CampaignInterrupted("interrupted: " + output.string() +
                                 " keeps the previous results unchanged");
   };
+  check_output_folder(campaign, output);
   CampaignSummary summary;
   // Everything goes to a fresh directory beside the output, renamed into place at the end: an
   // interrupted or failed run leaves the previous results as they were.

@@ -1,9 +1,11 @@
 // calibrate run [CAMPAIGN] [-o DIR]: every fit of a campaign, with progress, into DIR.
+#include <algorithm>
 #include <chrono>
 #include <csignal>
 #include <iomanip>
 #include <iostream>
 #include <memory>
+#include <vector>
 
 #include "commands.h"
 #include "contactcal/fit/campaign.h"
@@ -53,9 +55,18 @@ void add_run_command(CLI::App& app, Action& action) {
       std::signal(SIGINT, SIG_DFL);
       std::signal(SIGTERM, SIG_DFL);
       for (const auto& w : summary.warnings) std::cerr << "calibrate: warning: " << w << "\n";
+      // What this campaign wrote, top level first as a listing shows it (curves/, plots/ once).
+      std::vector<std::string> listed;
+      for (const std::string& file : summary.written) {
+        const auto slash = file.find('/');
+        const std::string top = slash == std::string::npos ? file : file.substr(0, slash + 1);
+        if (std::find(listed.begin(), listed.end(), top) == listed.end()) listed.push_back(top);
+      }
       std::cout << "wrote " << summary.written.size() << " files to " << *output << "/ ("
-                << summary.fits.size() << " fits): parameters.json, bed_parameters.json, fits.csv, report.md, report.html, "
-                << "curves/, plots/\n";
+                << summary.fits.size() << (summary.fits.size() == 1 ? " fit):" : " fits):");
+      for (std::size_t k = 0; k < listed.size(); ++k)
+        std::cout << (k == 0 ? " " : ", ") << listed[k];
+      std::cout << "\n";
       if (!summary.failures.empty()) {
         std::cerr << "calibrate: failed: " << summary.failures.size()
                   << " fit(s) did not converge:";

@@ -1,6 +1,7 @@
 #include "contactcal/fit/campaign.h"
 
 #include <algorithm>
+#include <cctype>
 #include <chrono>
 #include <cmath>
 #include <fstream>
@@ -126,6 +127,14 @@ Campaign parse_campaign(const std::string& text, const std::filesystem::path& pa
     if (!f.is_object()) throw InputError(at + ": expected an object");
     CampaignFit fit;
     fit.name = text_of(f, "name", at);
+    // The name is the file name of the fit's curve and plots: "../x" wrote beside the results.
+    const bool plain_name = !fit.name.empty() && fit.name.front() != '.' &&
+                            std::all_of(fit.name.begin(), fit.name.end(), [](unsigned char ch) {
+                              return std::isalnum(ch) || ch == '_' || ch == '-' || ch == '.';
+                            });
+    if (!plain_name)
+      throw InputError(at + ".name: expected letters, digits, _ - and . (not first), found \"" +
+                       fit.name + "\": it names the fit's curve and plot files");
     fit.model = text_of(f, "model", at);
     const auto& models = fit_model_names();
     if (std::find(models.begin(), models.end(), fit.model) == models.end()) {

@@ -238,6 +238,22 @@ TEST(Cli, RunWritesEveryResultFileAndReplacesThePreviousResultsOnlyAtTheEnd) {
                           "| delta_max | 100.011 &plusmn; 0.026 nm | 99.960 .. 100.062 nm |",
                           "k_max and delta_max are correlated at 0.959"})
     EXPECT_NE(md.str().find(row), std::string::npos) << row;
+  // fits.csv: each parameter in SI with its unit, and each fit's rmse with the unit of the
+  // quantity fitted (the neck radius in m, the lateral force in N).
+  std::ifstream fits_file(out + "/fits.csv");
+  std::string fits_line;
+  std::getline(fits_file, fits_line);  // the comment
+  std::getline(fits_file, fits_line);
+  EXPECT_EQ(fits_line,
+            "fit,model,parameter,value,stderr,ci95_low,ci95_high,unit,n_points,rmse,aic,"
+            "bic,converged,rmse_unit");
+  std::map<std::string, std::string> rmse_unit;
+  while (std::getline(fits_file, fits_line))
+    rmse_unit[fits_line.substr(0, fits_line.find(','))] =
+        fits_line.substr(fits_line.rfind(',') + 1);
+  EXPECT_EQ(rmse_unit["neck_frenkel"], "m");
+  EXPECT_EQ(rmse_unit["sliding_untreated"], "N");
+  EXPECT_EQ(rmse_unit["rolling_roughness"], "1");
   // The curve files name the data by file name, not by the path it was read from on this
   // machine: each rail angle's points, then its line.
   std::ifstream rail_curves(out + "/curves/rail.csv");

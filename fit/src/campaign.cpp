@@ -375,8 +375,10 @@ CampaignSummary run_campaign(const Campaign& campaign, const std::filesystem::pa
   // fits.csv: one row per fitted parameter.
   std::ostringstream fits_csv;
   fits_csv << "# every fitted parameter of " << campaign.source.filename().string()
-           << "; values in SI, the unit column names it\n"
-           << "fit,model,parameter,value,stderr,ci95_low,ci95_high,unit,n_points,rmse,aic,bic,converged\n";
+           << "; values in SI, the unit column names it; rmse (of the fitted quantity) in "
+              "rmse_unit; aic and bic dimensionless\n"
+           << "fit,model,parameter,value,stderr,ci95_low,ci95_high,unit,n_points,rmse,aic,bic,"
+              "converged,rmse_unit\n";
   for (const auto& [fit, out] : summary.fits) {
     const auto& r = out.result;
     for (std::size_t k = 0; k < r.parameters.size(); ++k) {
@@ -385,7 +387,7 @@ CampaignSummary run_campaign(const Campaign& campaign, const std::filesystem::pa
                << std::setprecision(10) << r.values[i] << "," << r.stderrs[i] << ","
                << r.interval_low[i] << "," << r.interval_high[i] << "," << r.parameters[k].unit
                << "," << r.n_points << "," << r.rmse << "," << r.aic << "," << r.bic << ","
-               << (r.converged ? "true" : "false") << "\n";
+               << (r.converged ? "true" : "false") << "," << out.y_unit << "\n";
     }
   }
   record("fits.csv", fits_csv.str());

@@ -114,7 +114,9 @@ void parse_start_and_bounds(const std::vector<std::string>& start,
   };
   for (const auto& item : start) {
     const auto [name, value] = split(item, '=', "--start", "NAME=VALUE (SI)");
-    options.start[name] = number(value, "--start", item);
+    if (!options.start.emplace(name, number(value, "--start", item)).second)
+      throw InputError("--start " + item + ": a start for " + name +
+                       " is given already: expected one --start per parameter");
   }
   for (const auto& item : bounds) {
     const auto [name, range] = split(item, '=', "--bounds", "NAME=LOW:HIGH (SI)");
@@ -122,7 +124,9 @@ void parse_start_and_bounds(const std::vector<std::string>& start,
     const double lo = number(low, "--bounds", item), hi = number(high, "--bounds", item);
     if (!(lo < hi))
       throw InputError("--bounds " + item + ": expected LOW < HIGH, found " + low + " and " + high);
-    options.bounds[name] = {lo, hi};
+    if (!options.bounds.emplace(name, std::make_pair(lo, hi)).second)
+      throw InputError("--bounds " + item + ": bounds for " + name +
+                       " are given already: expected one --bounds per parameter");
   }
 }
 

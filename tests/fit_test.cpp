@@ -267,13 +267,26 @@ TEST(FitOptions, StartAndBoundsReplaceTheModelsAndANonConvergedFitNamesItsParame
   const Table neck = read_table(std::string(CONTACTCAL_SOURCE_DIR) + "/data/sets/neck_radius_110C.csv");
   FitSettings settings;
   // Unbounded, Frenkel's tau is 642 s on this set; bounded to [700, 800] it stops on 700 exactly
-  // and says so.
+  // and says that the bound, not the data, holds it there.
   settings.options.bounds["tau"] = {700.0, 800.0};
   FitResult r = fit_model("frenkel", {neck}, settings).result;
   EXPECT_EQ(r.value("tau"), 700.0);
-  bool on_bound = false;
-  for (const auto& w : r.warnings) on_bound = on_bound || w.find("tau = 700 s sits on its bound") != std::string::npos;
-  EXPECT_TRUE(on_bound);
+  ASSERT_EQ(r.warnings.size(), 1u);
+  EXPECT_EQ(r.warnings[0],
+            "frenkel: tau = 700 s sits on the bound you gave it: the bound holds it "
+            "there, not the data; its standard error is not meaningful");
+  // A dimensionless parameter's messages give no unit after the number (they read "0.3 1").
+  FitSettings bounded_mu;
+  bounded_mu.options.bounds["mu"] = {0.3, 1.0};
+  const FitResult coulomb =
+      fit_model(
+          "coulomb",
+          {read_table(std::string(CONTACTCAL_SOURCE_DIR) + "/data/sets/sliding_untreated.csv")},
+          bounded_mu)
+          .result;
+  ASSERT_FALSE(coulomb.warnings.empty());
+  EXPECT_EQ(coulomb.warnings[0].substr(0, 52),
+            "coulomb: mu = 0.3 sits on the bound you gave it: the");
   // A start outside the bounds, and a name the model lacks, are input errors.
   settings.options.start["tau"] = 900.0;
   EXPECT_THROW(fit_model("frenkel", {neck}, settings), InputError);

@@ -258,4 +258,13 @@ std::string interval_at_uncertainty(double low, double high, double uncertainty)
   return with_power(digits_at(low, place) + " .. " + digits_at(high, place), place);
 }
 
+std::string unit_suffix(std::string_view unit) {
+  if (unit == "1") return {};
+  // Appended, not " " + std::string(unit): GCC 12 warns of an overlapping memcpy there
+  // (-Wrestrict, a false positive of its inlined operator+).
+  std::string suffix(1, ' ');
+  suffix.append(unit);
+  return suffix;
+}
+
 }  // namespace contactcal

@@ -36,11 +36,6 @@ std::string format(double value, int digits = 4) {
   return out.str();
 }
 
-// The text after a number in `unit`: nothing for a dimensionless one.
-std::string unit_suffix(const std::string& unit) {
-  return unit == "1" ? "" : " " + unit;
-}
-
 // "value +- stderr unit" in a readable unit, with the digits the standard error allows.
 std::string with_error(double value, double error, const std::string& si_unit) {
   const auto [unit, factor] = display_unit(si_unit, std::max(std::abs(value), std::abs(error)));

@@ -7,6 +7,7 @@
 
 #include "contactcal/contact/error.h"
 #include "contactcal/contact/parameters.h"
+#include "contactcal/data/units.h"
 
 namespace contactcal {
 
@@ -57,16 +58,17 @@ FitResult FitProblem::solve(const FitOptions& options) {
       if (!(b->second.first < b->second.second))
         throw InputError("bounds of " + p.name + ": expected LOW < HIGH, found " +
                          detail::format_number(b->second.first) + " and " +
-                         detail::format_number(b->second.second) + " " + p.unit);
+                         detail::format_number(b->second.second) + unit_suffix(p.unit));
       p.lower = b->second.first;
       p.upper = b->second.second;
     }
     if (const auto s = options.start.find(p.name); s != options.start.end()) p.initial = s->second;
     if (!(p.initial >= p.lower && p.initial <= p.upper)) {
       if (options.start.count(p.name))
-        throw InputError("start of " + p.name + " = " + detail::format_number(p.initial) + " " +
-                         p.unit + ": expected a value within its bounds [" +
-                         detail::format_number(p.lower) + ", " + detail::format_number(p.upper) + "]");
+        throw InputError("start of " + p.name + " = " + detail::format_number(p.initial) +
+                         unit_suffix(p.unit) + ": expected a value within its bounds [" +
+                         detail::format_number(p.lower) + ", " + detail::format_number(p.upper) +
+                         "]");
       p.initial = std::clamp(p.initial, p.lower, p.upper);  // the model's start, moved inside
     }
     scaled_[static_cast<std::size_t>(k)] = p.initial / scales_[static_cast<std::size_t>(k)];
@@ -201,9 +203,13 @@ FitResult FitProblem::solve(const FitOptions& options) {
     const double v = result.values[k];
     if ((std::isfinite(p.lower) && std::abs(v - p.lower) <= 1e-9 * std::max(std::abs(p.lower), 1e-300)) ||
         (std::isfinite(p.upper) && std::abs(v - p.upper) <= 1e-9 * std::abs(p.upper)))
-      result.warnings.push_back(model_ + ": " + p.name + " = " + detail::format_number(v) + " " + p.unit +
-                                " sits on its bound: the data do not determine it; its standard "
-                                "error is not meaningful");
+      result.warnings.push_back(
+          model_ + ": " + p.name + " = " + detail::format_number(v) + unit_suffix(p.unit) +
+          (options.bounds.count(p.name)
+               ? " sits on the bound you gave it: the bound holds it there, not the data; its "
+                 "standard error is not meaningful"
+               : " sits on its bound: the data do not determine it; its standard error is not "
+                 "meaningful"));
   }
   if (!result.converged) {
     // Name the parameter that moved furthest from its start (in units of its start): the one to

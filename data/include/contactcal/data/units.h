@@ -29,6 +29,8 @@ inline double to_si(double value, const Unit& unit) { return unit.factor * value
 bool same_dimension(const Unit& a, const Unit& b);
 // "kg m^-1 s^-2"-style description of a dimension, for messages ("1" when dimensionless).
 std::string describe_dimension(const Dimension& dimension);
+// The text after a number in `unit`: nothing for a dimensionless one ("1"), else " unit".
+std::string unit_suffix(std::string_view unit);
 
 // A number with an optional unit ("100uN", "100 uN", "1e-4"); a bare number is taken in
 // `si_unit`. Throws InputError naming `where` for text that is not a number, a wrong dimension,

@@ -5,7 +5,9 @@
 #include <unistd.h>
 
 #include <chrono>
+#include <cmath>
 #include <csignal>
+#include <cstdlib>
 #include <filesystem>
 #include <iomanip>
 #include <iostream>
@@ -32,7 +34,7 @@ extern "C" void request_stop(int signal_number) { stop_requested = signal_number
 
 struct BedOptions {
   std::string params;
-  double particles = 0.0;
+  std::string particles;  // as given: checked as --set bed.particles=N is
   std::string stages = "deposit,sinter,cool,indent";
   std::string output = "bed";
   std::string restart;
@@ -172,12 +174,27 @@ void add_bed_command(CLI::App& app, Action& action) {
     const bool stages_given = sub->count("--stage") > 0;
     action = [options, stages_given]() {
       std::vector<std::string> overrides;
-      const NamedValues settings =
-          protocol_settings<dem::BedConfig>(options->sets, overrides, "bed.");
+      // --particles N is --set bed.particles=N, with its check (a count below 1 or 2.5 had been
+      // passed over or cut to a whole number without a word).
+      std::vector<std::string> sets = options->sets;
+      if (!options->particles.empty()) {
+        for (const std::string& set : sets)
+          if (set.rfind("bed.particles=", 0) == 0)
+            throw InputError("--particles " + options->particles + " and --set " + set +
+                             ": expected the number of particles once");
+        char* end = nullptr;
+        const double count = std::strtod(options->particles.c_str(), &end);
+        if (end == options->particles.c_str() || *end != '\0' || !(count >= 1.0) ||
+            count != std::floor(count) || count > 4e9)
+          throw InputError("--particles " + options->particles +
+                           ": expected a whole number of particles from 1 to 4e9");
+        sets.push_back("bed.particles=" + options->particles);
+      }
+      const NamedValues settings = protocol_settings<dem::BedConfig>(sets, overrides, "bed.");
       const std::filesystem::path output = options->output;
       std::unique_ptr<dem::BedRun> run;
       if (!options->restart.empty()) {
-        if (!options->sets.empty() || !options->params.empty() || options->particles > 0.0)
+        if (!options->sets.empty() || !options->params.empty() || !options->particles.empty())
           throw InputError("--restart continues a run with its own parameters and settings: "
                            "leave out --params, --particles and --set");
         run = std::make_unique<dem::BedRun>(dem::read_restart(options->restart));
@@ -191,7 +208,6 @@ void add_bed_command(CLI::App& app, Action& action) {
                   << run->bed.time() << " s\n";
       } else {
         dem::BedConfig config = configure<dem::BedConfig>(settings, "bed");
-        if (options->particles > 0.0) config.particles = options->particles;
         config.check();
         const auto stages = dem::parse_stages(options->stages);
         const std::string params = options->params.empty() ? default_parameters() : options->params;

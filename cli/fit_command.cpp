@@ -1,6 +1,8 @@
 // calibrate fit MODEL CSV... [--json] [--lambda r|a] [--pull-off] [--loss none|huber|cauchy]
+#include <cmath>
 #include <iomanip>
 #include <iostream>
+#include <limits>
 #include <memory>
 #include <nlohmann/json.hpp>
 #include <sstream>
@@ -77,7 +79,7 @@ struct FitCommandOptions {
   std::string lambda = "r";
   bool pull_off = false;
   std::string loss = "none";
-  double loss_scale = 1.0;
+  double loss_scale = std::numeric_limits<double>::quiet_NaN();  // from the data
   std::vector<std::string> start, bounds;
   std::vector<std::string> columns;  // NAME[UNIT]=HEADER
   int max_iterations = 200;
@@ -140,6 +142,15 @@ FitSettings fit_settings(const std::string& lambda, bool pull_off, const std::st
   if (loss == "huber") settings.options.loss = RobustLoss::huber;
   else if (loss == "cauchy") settings.options.loss = RobustLoss::cauchy;
   else if (loss != "none") throw InputError("--loss: expected none, huber or cauchy, found \"" + loss + "\"");
+  if (!std::isnan(loss_scale)) {
+    if (loss == "none")
+      throw InputError("--loss-scale " + detail::format_number(loss_scale) +
+                       ": a scale of the robust loss needs --loss huber or cauchy");
+    if (!(loss_scale > 0.0) || !std::isfinite(loss_scale))
+      throw InputError("--loss-scale " + detail::format_number(loss_scale) +
+                       ": expected a residual size > 0 (the data's SI unit, or sigmas when the "
+                       "data carry them)");
+  }
   settings.options.loss_scale = loss_scale;
   return settings;
 }
@@ -158,7 +169,9 @@ void add_fit_command(CLI::App& app, Action& action) {
   fit->add_flag("--pull-off", options->pull_off, "hertz: fit a DMT pull-off force too");
   fit->add_option("--loss", options->loss, "robust loss: none, huber, cauchy (default none)");
   fit->add_option("--loss-scale", options->loss_scale,
-                  "residual size where the robust loss starts to downweight (data units, SI)");
+                  "residual size where the robust loss starts to downweight (data units, SI; "
+                  "default: 1.345 (huber) or 2.385 (cauchy) times the robust scatter of the "
+                  "least-squares residuals)");
   fit->add_option("--start", options->start, "NAME=VALUE: starting value of a parameter (SI)");
   fit->add_option("--bounds", options->bounds, "NAME=LOW:HIGH: bounds of a parameter (SI)");
   fit->add_option("--column", options->columns,
@@ -166,8 +179,18 @@ void add_fit_command(CLI::App& app, Action& action) {
                   "(an instrument's export, e.g. normal_load[uN]=\"Load (uN)\")");
   fit->add_option("--max-iterations", options->max_iterations, "solver iterations (default 200)")
       ->check(CLI::Range(1, 100000));
-  fit->callback([options, &action]() {
-    action = [options]() {
+  fit->callback([options, fit, &action]() {
+    // An option the model does not read is refused, not passed over: "--lambda a" on a coulomb
+    // fit had printed the lambda-free fit as if it were the one asked for.
+    const bool lambda_given = fit->count("--lambda") > 0,
+               pull_off_given = fit->count("--pull-off") > 0;
+    action = [options, lambda_given, pull_off_given]() {
+      if (lambda_given && options->model != "rolling" && options->model != "torsion")
+        throw InputError("--lambda " + options->lambda + ": the " + options->model +
+                         " fit has no length scale; --lambda is for the rolling and torsion fits");
+      if (pull_off_given && options->model != "hertz")
+        throw InputError("--pull-off: the " + options->model +
+                         " fit has no pull-off force; --pull-off is for the hertz fit");
       std::vector<Table> tables;
       const ColumnNames columns = parse_columns(options->columns);
       for (const auto& f : options->files) tables.push_back(read_table(f, columns));

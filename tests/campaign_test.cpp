@@ -44,9 +44,30 @@ TEST(Campaign, MalformedCampaignsGetOneMessageEach) {
             "\"parameters\" object)");
   EXPECT_EQ(error_of("{\"fits\": [{\"name\": \"a\", \"model\": \"coulomb\"}]}"),
             ": fits[0].files: expected a non-empty array of CSV file names");
-  EXPECT_EQ(error_of("{\"fits\": [{\"name\": \"a\", \"model\": \"coulomb\", \"files\": [\"x.csv\"], "
+  EXPECT_EQ(error_of("{\"fits\": [{\"name\": \"a\", \"model\": \"hertz\", \"files\": [\"x.csv\"], "
                      "\"pull_off\": \"yes\"}]}"),
             ": fits[0].pull_off: expected true or false, found \"yes\"");
+  // Settings the model does not read, and keys the campaign does not know, are refused: they
+  // had been passed over ("lamda": "a" fitted lambda = r without a word).
+  EXPECT_EQ(
+      error_of("{\"fits\": [{\"name\": \"a\", \"model\": \"coulomb\", \"files\": [\"x.csv\"], "
+               "\"pull_off\": true}]}"),
+      ": fits[0] (a).pull_off: the coulomb fit has no pull-off force; pull_off is for the "
+      "hertz fit");
+  EXPECT_EQ(
+      error_of("{\"fits\": [{\"name\": \"a\", \"model\": \"coulomb\", \"files\": [\"x.csv\"], "
+               "\"lambda\": \"a\"}]}"),
+      ": fits[0] (a).lambda: the coulomb fit has no length scale; lambda is for the rolling "
+      "and torsion fits");
+  EXPECT_EQ(
+      error_of("{\"fits\": [{\"name\": \"a\", \"model\": \"rolling\", \"files\": [\"x.csv\"], "
+               "\"lamda\": \"a\", \"_why\": \"a comment\"}]}"),
+      ": fits[0]: unknown key \"lamda\"; expected one of name, model, title, files, lambda, "
+      "pull_off, start, bounds, max_iterations, columns, chapter (or a comment, a key "
+      "beginning with _)");
+  EXPECT_EQ(error_of("{\"fits\": [], \"parameter\": {}}"),
+            ": unknown key \"parameter\"; expected one of fits, comparisons, parameters, "
+            "bed_parameters (or a comment, a key beginning with _)");
   EXPECT_EQ(error_of("{\"fits\": [], \"comparisons\": [{\"title\": \"t\", \"fits\": [1]}]}"),
             ": comparisons[0].fits: expected fit names, found 1");
   EXPECT_EQ(error_of("{\"fits\": [], \"parameters\": {\"base\": \"b.json\", \"set\": {\"mu\": 1}}}"),

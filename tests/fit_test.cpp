@@ -29,6 +29,12 @@ FitOutput fit_bundled(const std::string& model, const std::string& file, const s
                    settings);
 }
 
+FitOutput fit_bundled_with(const std::string& model, const std::string& file,
+                           const FitSettings& settings) {
+  return fit_model(model, {read_table(std::string(CONTACTCAL_SOURCE_DIR) + "/data/sets/" + file)},
+                   settings);
+}
+
 struct Stated {
   const char* surface;
   double mu, mu_stderr, adhesion, adhesion_stderr;  // adhesion in N
@@ -336,6 +342,62 @@ TEST(FitUncertainty, SixtyEightPercentIntervalsCoverTheTrueMuAsOftenAsTheyShould
   }
   EXPECT_GE(covered, 120);
   EXPECT_LE(covered, 152);
+}
+
+TEST(FitRobustLoss, HuberAndCauchyWithTheirDefaultScaleResistOutliersThatMoveLeastSquares) {
+  // A Coulomb set (mu = 0.3, f_a = 10 uN, 200 loads 5..100 uN, normal errors of sigma = 1 uN)
+  // with a spike of +30 uN on every twentieth point from the 8th (ten glitches of the sensor).
+  // The same set without the spikes gives the standard errors (mu about 0.0026, f_a 0.5 uN).
+  // Least squares on the spiked set moves f_a by more than six of them. Huber and Cauchy, with
+  // the scale from the data (1.345 and 2.385 times the 1.4826 MAD of the residuals, re-estimated
+  // from each robust fit until it settles), give mu and f_a within three of the truth. With the
+  // scale of 1 N the fits once used by default they were least squares to the digit. (Outliers
+  // bunched at the largest loads, points of high leverage, tilt Huber's line too: an M-estimator
+  // bounds a residual's influence, not a point's leverage.)
+  std::mt19937_64 random(11);
+  std::normal_distribution<double> noise(0.0, 1e-6);
+  std::ostringstream clean_csv, spiked_csv;
+  clean_csv << "normal_load[N],lateral_force[N]\n";
+  spiked_csv << "normal_load[N],lateral_force[N]\n";
+  for (int k = 0; k < 200; ++k) {
+    const double f = 5e-6 + 95e-6 * k / 199.0;
+    const double lateral = coulomb_line(0.3, 10e-6, f) + noise(random);
+    clean_csv << f << "," << lateral << "\n";
+    spiked_csv << f << "," << lateral + (k % 20 == 7 ? 30e-6 : 0.0) << "\n";
+  }
+  const FitResult clean = fit_model("coulomb", {parse_table(clean_csv.str(), "clean")}, {}).result;
+  const double mu_error = clean.stderr_of("mu"), adhesion_error = clean.stderr_of("f_adhesion");
+  const Table data = parse_table(spiked_csv.str(), "glitches");
+  const FitResult plain = fit_model("coulomb", {data}, {}).result;
+  EXPECT_GT(std::abs(plain.value("f_adhesion") - 10e-6), 6.0 * adhesion_error)
+      << plain.value("f_adhesion");
+  for (const RobustLoss loss : {RobustLoss::huber, RobustLoss::cauchy}) {
+    FitSettings settings;
+    settings.options.loss = loss;
+    const FitOutput robust = fit_model("coulomb", {data}, settings);
+    ASSERT_TRUE(robust.result.converged);
+    EXPECT_LT(std::abs(robust.result.value("mu") - 0.3), 3.0 * mu_error)
+        << robust.result.value("mu");
+    EXPECT_LT(std::abs(robust.result.value("f_adhesion") - 10e-6), 3.0 * adhesion_error)
+        << robust.result.value("f_adhesion");
+    // The scale: c times the errors' sigma of 1 uN, to the MAD's scatter over 200 points (its
+    // relative standard error 1.17 / sqrt(200) = 8%; 25% is three of them).
+    const double c = loss == RobustLoss::huber ? 1.345 : 2.385;
+    EXPECT_NEAR(robust.result.loss_scale / (c * 1e-6), 1.0, 0.25);
+    ASSERT_FALSE(robust.notes.empty());
+    EXPECT_NE(robust.notes.back().find("x the robust scatter, 1.4826 MAD, of the least-squares"),
+              std::string::npos)
+        << robust.notes.back();
+  }
+  // A given scale is used as given, and a replay fit refuses a robust loss (one residual block).
+  FitSettings given;
+  given.options.loss = RobustLoss::huber;
+  given.options.loss_scale = 3e-6;
+  EXPECT_EQ(fit_model("coulomb", {data}, given).result.loss_scale, 3e-6);
+  FitSettings replay;
+  replay.options.loss = RobustLoss::huber;
+  EXPECT_THROW(fit_bundled_with("friction_loop", "friction_loop_untreated_100uN.csv", replay),
+               InputError);
 }
 
 // Ceres's GradientChecker: the automatic derivative of a closed-form residual against numeric

@@ -8,6 +8,7 @@
 #include <iomanip>
 #include <nlohmann/json.hpp>
 #include <sstream>
+#include <string_view>
 
 #include "contactcal/contact/error.h"
 #include "contactcal/data/atomic_file.h"
@@ -106,6 +107,22 @@ Campaign read_campaign(const std::filesystem::path& path) {
   return parse_campaign(text.str(), path);
 }
 
+namespace {
+// A key the campaign does not know is a typo ("lamda"), not a comment: refused. Keys beginning
+// with "_" are comments (JSON has no others).
+void refuse_unknown_keys(const json& object, const std::string& at,
+                         std::initializer_list<std::string_view> known) {
+  for (const auto& [key, unused] : object.items()) {
+    if (key.rfind('_', 0) == 0 || std::find(known.begin(), known.end(), key) != known.end())
+      continue;
+    std::string list;
+    for (const auto name : known) list += (list.empty() ? "" : ", ") + std::string(name);
+    throw InputError(at + ": unknown key \"" + key + "\"; expected one of " + list +
+                     " (or a comment, a key beginning with _)");
+  }
+}
+}  // namespace
+
 Campaign parse_campaign(const std::string& text, const std::filesystem::path& path) {
   json root = parse_json_document(text, path.string());
   const std::string where = path.string();
@@ -113,6 +130,7 @@ Campaign parse_campaign(const std::string& text, const std::filesystem::path& pa
       (root.contains("parameters") && !root["parameters"].is_object()))
     throw InputError(where + ": expected an object with a \"fits\" array (and optionally "
                      "\"comparisons\" and a \"parameters\" object)");
+  refuse_unknown_keys(root, where, {"fits", "comparisons", "parameters", "bed_parameters"});
   Campaign c;
   c.source = path;
   const auto dir = path.parent_path();
@@ -120,6 +138,9 @@ Campaign parse_campaign(const std::string& text, const std::filesystem::path& pa
     const json& f = root["fits"][k];
     const std::string at = where + ": fits[" + std::to_string(k) + "]";
     if (!f.is_object()) throw InputError(at + ": expected an object");
+    refuse_unknown_keys(f, at,
+                        {"name", "model", "title", "files", "lambda", "pull_off", "start", "bounds",
+                         "max_iterations", "columns", "chapter"});
     CampaignFit fit;
     fit.name = text_of(f, "name", at);
     // The name is the file name of the fit's curve and plots: "../x" wrote beside the results.
@@ -139,6 +160,12 @@ Campaign parse_campaign(const std::string& text, const std::filesystem::path& pa
                        "\"; expected one of " + known);
     }
     fit.title = f.contains("title") ? text_of(f, "title", at) : fit.name;
+    if (f.contains("lambda") && fit.model != "rolling" && fit.model != "torsion")
+      throw InputError(at + " (" + fit.name + ").lambda: the " + fit.model +
+                       " fit has no length scale; lambda is for the rolling and torsion fits");
+    if (f.contains("pull_off") && fit.model != "hertz")
+      throw InputError(at + " (" + fit.name + ").pull_off: the " + fit.model +
+                       " fit has no pull-off force; pull_off is for the hertz fit");
     if (f.contains("lambda")) fit.settings.lambda = text_of(f, "lambda", at);
     if (f.contains("pull_off")) {
       if (!f["pull_off"].is_boolean())
@@ -216,6 +243,7 @@ Campaign parse_campaign(const std::string& text, const std::filesystem::path& pa
       const json& comparison = root["comparisons"][k];
       const std::string at = where + ": comparisons[" + std::to_string(k) + "]";
       if (!comparison.is_object()) throw InputError(at + ": expected an object");
+      refuse_unknown_keys(comparison, at, {"title", "fits"});
       CampaignComparison cc;
       cc.title = text_of(comparison, "title", at);
       if (!comparison.contains("fits") || !comparison["fits"].is_array())
@@ -232,6 +260,7 @@ Campaign parse_campaign(const std::string& text, const std::filesystem::path& pa
     if (!root.contains(key)) continue;
     const json& p = root[key];
     if (!p.is_object()) throw InputError(where + ": " + key + ": expected an object {\"base\", \"set\"}");
+    refuse_unknown_keys(p, where + ": " + key, {"base", "set"});
     ParameterOutput output;
     output.key = key;
     output.base = dir / text_of(p, "base", where + ": " + key);

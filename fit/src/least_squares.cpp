@@ -3,6 +3,7 @@
 #include <glog/logging.h>
 #include <gsl/gsl_cdf.h>
 
+#include <algorithm>
 #include <cmath>
 
 #include "contactcal/contact/error.h"
@@ -92,13 +93,18 @@ FitResult FitProblem::solve(const FitOptions& options) {
   }
   *unit_ = unit;
   ceres::Problem problem;
+  // A robust loss acts per point; for a replay block the whole curve is one block. Each block's
+  // loss sits in a wrapper, empty (least squares) until its scale is known.
+  const bool robust = options.loss != RobustLoss::none;
+  if (robust && kind_ == 2)
+    throw InputError(model_ +
+                     ": a replay fit takes its whole curve as one residual, on which a "
+                     "robust loss changes nothing: leave out --loss");
+  std::vector<ceres::LossFunctionWrapper*> losses;
   for (auto& [cost, count] : pending_) {
-    ceres::LossFunction* loss = nullptr;
-    // A robust loss acts per point; for a replay block the whole curve is one block. Its scale
-    // is in units of the residual (of sigma when given), so it follows the residual unit.
-    const double loss_scale = options.loss_scale * unit;
-    if (options.loss == RobustLoss::huber) loss = new ceres::HuberLoss(loss_scale);
-    if (options.loss == RobustLoss::cauchy) loss = new ceres::CauchyLoss(loss_scale);
+    ceres::LossFunctionWrapper* loss = nullptr;
+    if (robust)
+      losses.push_back(loss = new ceres::LossFunctionWrapper(nullptr, ceres::TAKE_OWNERSHIP));
     problem.AddResidualBlock(cost.release(), loss, scaled_.data());
   }
   pending_.clear();
@@ -115,9 +121,69 @@ FitResult FitProblem::solve(const FitOptions& options) {
   solver_options.gradient_tolerance = 1e-14;
   solver_options.logging_type = ceres::SILENT;
   ceres::Solver::Summary summary;
+  // The loss's scale in the solver's residual unit: given (in the residual's unit, of sigma when
+  // weighted), or c times the robust scatter of the least-squares fit's residuals, from which the
+  // robust fit then starts.
+  double solver_loss_scale = options.loss_scale * unit;
+  const bool scale_from_data = robust && !(options.loss_scale > 0.0);
+  if (robust && !scale_from_data && !std::isfinite(solver_loss_scale))
+    throw InputError(model_ + ": loss scale " + detail::format_number(options.loss_scale) +
+                     ": expected a residual size > 0");
+  const auto set_losses = [&](double scale) {
+    for (ceres::LossFunctionWrapper* loss : losses) {
+      if (options.loss == RobustLoss::huber)
+        loss->Reset(new ceres::HuberLoss(scale), ceres::TAKE_OWNERSHIP);
+      else
+        loss->Reset(new ceres::CauchyLoss(scale), ceres::TAKE_OWNERSHIP);
+    }
+  };
+  // c times the robust scatter (1.4826 MAD) of the residuals at the current parameters.
+  const auto scale_of_residuals = [&] {
+    ceres::Problem::EvaluateOptions plain;
+    plain.apply_loss_function = false;
+    std::vector<double> residuals;
+    problem.Evaluate(plain, nullptr, &residuals, nullptr, nullptr);
+    const auto median_of = [](std::vector<double> values) {
+      const std::size_t middle = values.size() / 2;
+      std::nth_element(values.begin(), values.begin() + static_cast<std::ptrdiff_t>(middle),
+                       values.end());
+      double m = values[middle];
+      if (values.size() % 2 == 0)
+        m = 0.5 * (m + *std::max_element(values.begin(),
+                                         values.begin() + static_cast<std::ptrdiff_t>(middle)));
+      return m;
+    };
+    const double centre = median_of(residuals);
+    for (double& r : residuals) r = std::abs(r - centre);
+    // 1.4826 MAD estimates sigma of normal errors; an exact fit (MAD 0) keeps a scale of the
+    // double resolution of its residuals rather than 0, which no loss accepts.
+    const double scatter = 1.4826 * median_of(residuals);
+    const double c = options.loss == RobustLoss::huber ? 1.345 : 2.385;
+    return c * std::max(scatter, 1e-300);
+  };
+  if (scale_from_data) {
+    // From the least-squares fit, then from each robust fit in turn: outliers that tilt the
+    // least-squares line inflate its residuals' scatter (2.2 sigma for ten of 200 points 20
+    // sigma high at the largest loads), and the robust fit with that scale stays tilted.
+    ceres::Solve(solver_options, &problem, &summary);
+    solver_loss_scale = scale_of_residuals();
+    for (int pass = 0; pass < 20; ++pass) {
+      set_losses(solver_loss_scale);
+      ceres::Solve(solver_options, &problem, &summary);
+      const double next = scale_of_residuals();
+      const bool settled = std::abs(next - solver_loss_scale) <= 1e-3 * solver_loss_scale;
+      solver_loss_scale = next;
+      if (settled) break;
+    }
+  }
+  set_losses(solver_loss_scale);
   ceres::Solve(solver_options, &problem, &summary);
 
   FitResult result;
+  if (robust) {
+    result.loss_scale = solver_loss_scale / unit;
+    result.loss_scale_from_data = scale_from_data;
+  }
   result.model = model_;
   result.parameters = parameters_;
   result.n_points = n_points_;

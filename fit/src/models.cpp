@@ -619,6 +619,19 @@ FitOutput fit_model(const std::string& model, const std::vector<Table>& tables,
   };
   for (const auto& [name, value] : settings.options.start) check(name, "--start");
   for (const auto& [name, range] : settings.options.bounds) check(name, "--bounds");
+  const FitResult& r = out.result;
+  if (!std::isnan(r.loss_scale)) {
+    const bool huber = settings.options.loss == RobustLoss::huber;
+    out.notes.push_back(
+        std::string(huber ? "huber" : "cauchy") + " loss: residuals beyond " +
+        detail::format_number(r.loss_scale) + (r.weighted ? " sigma" : unit_suffix(out.y_unit)) +
+        " downweighted (" +
+        (r.loss_scale_from_data
+             ? std::string(huber ? "1.345" : "2.385") +
+                   " x the robust scatter, 1.4826 MAD, of the least-squares residuals"
+             : std::string("the scale given")) +
+        ")");
+  }
   return out;
 }
 

@@ -40,8 +40,11 @@ enum class RobustLoss { none, huber, cauchy };
 struct FitOptions {
   RobustLoss loss = RobustLoss::none;
   // Residual size beyond which the robust loss downweights a point, in units of the residual
-  // (after dividing by sigma when sigmas are given).
-  double loss_scale = 1.0;
+  // (after dividing by sigma when sigmas are given). NaN: from the data, c times the robust
+  // scatter (1.4826 median absolute deviation) of the least-squares residuals, c = 1.345 for
+  // Huber and 2.385 for Cauchy (95% efficiency at normal errors; Holland & Welsch 1977). A fixed
+  // default of 1 had left a Huber fit of forces in N, residuals of uN, plain least squares.
+  double loss_scale = std::numeric_limits<double>::quiet_NaN();
   int max_iterations = 200;
   // By parameter name, SI: a starting value and bounds replacing the model's own (fit_model
   // refuses names the model does not have).
@@ -61,6 +64,9 @@ struct FitResult {
   double residual_sum = 0.0;    // sum of squared (weighted) residuals
   double rmse = 0.0;            // of the unweighted residuals, in the data's SI unit
   double aic = 0.0, bic = 0.0;
+  // The robust loss's scale, in the residual's unit (of sigma when weighted); NaN without one.
+  double loss_scale = std::numeric_limits<double>::quiet_NaN();
+  bool loss_scale_from_data = false;
   bool converged = false;
   bool rank_deficient = false;
   std::string solver_message;

@@ -47,6 +47,19 @@ void add_export_command(CLI::App& app, Action& action) {
       const NamedValues settings = options->deck == "rolling"
                                        ? protocol_settings<RollingConfig>(rest, overrides)
                                        : protocol_settings<ImpactConfig>(rest, overrides);
+      // A setting no part of this export reads is refused, not passed over.
+      for (const std::string& set : options->sets) {
+        const bool protocol = set.rfind("protocol.", 0) == 0, bed = set.rfind("bed.", 0) == 0;
+        if (options->deck.empty() && (protocol || bed))
+          throw InputError("--set " + set +
+                           ": protocol and bed settings are for a deck (--deck "
+                           "impact, rolling or bed); without one, only SLOT.NAME=VALUE");
+        if ((options->deck == "bed" && protocol) || (options->deck != "bed" && bed))
+          throw InputError("--set " + set + ": a " + (bed ? "bed" : "protocol") +
+                           " setting, which --deck " + options->deck + " does not read (it reads " +
+                           (options->deck == "bed" ? "bed." : "protocol.") +
+                           "NAME=VALUE and SLOT.NAME=VALUE)");
+      }
       refuse_output_over_input(options->output, {{"--params", options->params}});
       const ParameterSet parameters = read_parameter_file(options->params, overrides);
       const ExportTarget target = export_target(options->target);

@@ -380,6 +380,12 @@ TEST(FitRobustLoss, HuberAndCauchyWithTheirDefaultScaleResistOutliersThatMoveLea
         << robust.result.value("mu");
     EXPECT_LT(std::abs(robust.result.value("f_adhesion") - 10e-6), 3.0 * adhesion_error)
         << robust.result.value("f_adhesion");
+    // Its standard errors are those of a fit to the clean set, within 20% (Huber's and Cauchy's
+    // efficiency at normal errors is 95%: 1.03 times; the factor's own scatter over 200 points
+    // is a few percent). Scaled by the sum of squares, as least squares is (and these fits were
+    // until now), the spikes made them 6.9 times as large.
+    EXPECT_NEAR(robust.result.stderr_of("mu") / mu_error, 1.0, 0.2);
+    EXPECT_NEAR(robust.result.stderr_of("f_adhesion") / adhesion_error, 1.0, 0.2);
     // The scale: c times the errors' sigma of 1 uN, to the MAD's scatter over 200 points (its
     // relative standard error 1.17 / sqrt(200) = 8%; 25% is three of them).
     const double c = loss == RobustLoss::huber ? 1.345 : 2.385;

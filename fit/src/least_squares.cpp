@@ -5,6 +5,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 
 #include "contactcal/contact/error.h"
 #include "contactcal/contact/parameters.h"
@@ -137,6 +138,9 @@ FitResult FitProblem::solve(const FitOptions& options) {
         loss->Reset(new ceres::CauchyLoss(scale), ceres::TAKE_OWNERSHIP);
     }
   };
+  const auto set_losses_off = [&] {
+    for (ceres::LossFunctionWrapper* loss : losses) loss->Reset(nullptr, ceres::TAKE_OWNERSHIP);
+  };
   // c times the robust scatter (1.4826 MAD) of the residuals at the current parameters.
   const auto scale_of_residuals = [&] {
     ceres::Problem::EvaluateOptions plain;
@@ -155,8 +159,8 @@ FitResult FitProblem::solve(const FitOptions& options) {
     };
     const double centre = median_of(residuals);
     for (double& r : residuals) r = std::abs(r - centre);
-    // 1.4826 MAD estimates sigma of normal errors; an exact fit (MAD 0) keeps a scale of the
-    // double resolution of its residuals rather than 0, which no loss accepts.
+    // 1.4826 MAD estimates sigma of normal errors; where most residuals are exactly zero (MAD
+    // 0) the scale stays a tiny positive number, as no loss takes a scale of 0.
     const double scatter = 1.4826 * median_of(residuals);
     const double c = options.loss == RobustLoss::huber ? 1.345 : 2.385;
     return c * std::max(scatter, 1e-300);
@@ -217,6 +221,35 @@ FitResult FitProblem::solve(const FitOptions& options) {
   result.aic = deviance + 2.0 * n;
   result.bic = deviance + n * std::log(points);
 
+  // A robust fit's covariance: (J^T J)^-1 at its solution, without the loss, times Huber's
+  // factor K^2 [sum psi^2 / (n - p)] / [sum psi' / n]^2, K = 1 + (p / n) var(psi') / mean(psi')^2
+  // (Huber 1981, Robust Statistics, Sec. 7.6), psi the loss's influence function on each
+  // residual. The sum of squares alone, which least squares scales by, counts the outliers the
+  // loss turned down (mu +- 0.0085 against 0.0048 without them, on a set with one glitch).
+  double robust_variance = std::numeric_limits<double>::quiet_NaN();
+  if (robust && !weighted_residuals.empty()) {
+    const double a = solver_loss_scale;
+    double psi_squared = 0.0, slope_sum = 0.0, slope_squared = 0.0;
+    for (const double r : weighted_residuals) {
+      const double u = r / a;
+      const bool huber = options.loss == RobustLoss::huber;
+      // Huber: psi = r inside a, a sign(r) beyond; Cauchy: psi = r / (1 + (r / a)^2).
+      const double psi =
+          huber ? (std::abs(u) <= 1.0 ? r : a * (r > 0.0 ? 1.0 : -1.0)) : r / (1.0 + u * u);
+      const double slope = huber ? (std::abs(u) <= 1.0 ? 1.0 : 0.0)
+                                 : (1.0 - u * u) / ((1.0 + u * u) * (1.0 + u * u));
+      psi_squared += psi * psi;
+      slope_sum += slope;
+      slope_squared += slope * slope;
+    }
+    const double count = static_cast<double>(weighted_residuals.size());
+    const double mean_slope = slope_sum / count;
+    const double slope_variance = slope_squared / count - mean_slope * mean_slope;
+    const double k = 1.0 + (n / count) * slope_variance / (mean_slope * mean_slope);
+    if (mean_slope > 0.0 && result.dof > 0)
+      robust_variance = k * k * (psi_squared / result.dof) / (mean_slope * mean_slope);
+    set_losses_off();
+  }
   // Covariance of the scaled parameters from Ceres (J^T J)^-1; rank deficiency is reported and
   // the pseudo-inverse used.
   ceres::Covariance::Options covariance_options;
@@ -243,7 +276,10 @@ FitResult FitProblem::solve(const FitOptions& options) {
   }
   // Ceres's covariance is the covariance only for unit-variance residuals: without sigmas, scale
   // by the residual variance s^2 = RSS / (n - p), in the unit the solver saw (the unit cancels).
-  if (!result.weighted && result.dof > 0) covariance *= solver_residual_sum / result.dof;
+  if (std::isfinite(robust_variance))
+    covariance *= robust_variance;
+  else if (!result.weighted && result.dof > 0)
+    covariance *= solver_residual_sum / result.dof;
   Eigen::VectorXd scale(n);
   for (int k = 0; k < n; ++k) scale[k] = scales_[k];
   result.covariance = scale.asDiagonal() * covariance * scale.asDiagonal();

@@ -104,6 +104,11 @@ Unit parse_unit(std::string_view text, std::string_view where) {
            rest[end] != '^' && !(rest[end] == '.' && end > position))
       ++end;
     const std::string_view factor = rest.substr(position, end - position);
+    // degC is a temperature with an offset: within a product or quotient it would be read as K
+    // or with the offset, both wrong for a rate in degC/min if one did not know which.
+    if (factor == "degC" || factor == "\xC2\xB0" "C")
+      throw InputError(std::string(where) + ": degC only stands alone, as a temperature; in \"" +
+                       std::string(text) + "\" write K for the temperature difference (K/min)");
     int power = 1;
     if (end < rest.size() && rest[end] == '^') {
       std::size_t power_end = end + 1;

@@ -172,6 +172,19 @@ TEST(FitHertz, TheProbeOnFusedQuartzGivesTheModulusOrTheRadiusOfItsHeader) {
   EXPECT_NEAR(from_materials.result.values[0] /
                   (radius.result.values[0] * std::pow(36.556482e9 / e_materials, 2)),
               1.0, 1e-9);
+  // A radius beside part of the materials (documentation, say) fits E* as before, without a
+  // comparison; part of them without a radius names what is missing.
+  const FitOutput partial = fit_model(
+      "hertz",
+      {read_table(fused_quartz_with("# radius[um]: 9\n# particle_youngs_modulus[GPa]: 71\n"))},
+      settings);
+  EXPECT_EQ(partial.result.values[0], e);
+  EXPECT_EQ(partial.notes,
+            std::vector<std::string>{"E* fitted with the radius R = 9 um fixed (metadata radius)"});
+  EXPECT_THROW(
+      fit_model("hertz", {read_table(fused_quartz_with("# particle_youngs_modulus[GPa]: 71\n"))},
+                settings),
+      InputError);
   // Both given: the radius is the fixed one, and the note compares the fit with the given E*.
   const FitOutput both = fit_model(
       "hertz",

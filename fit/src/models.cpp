@@ -394,8 +394,13 @@ FitOutput fit_hertz(const Table& table, const FitSettings& settings) {
   const auto& load = table.require("normal_load", "N");
   const auto given = [&](const std::string& key) { return table.metadata_line.count(key) > 0; };
   // E* as the metadata give it, if they do: the fixed value of a radius fit, else a comparison.
-  const bool modulus_given = given("effective_modulus") || given("particle_youngs_modulus") ||
-                             given("substrate_youngs_modulus");
+  const bool some_materials = given("particle_youngs_modulus") || given("particle_poisson_ratio") ||
+                              given("substrate_youngs_modulus") || given("substrate_poisson_ratio");
+  const bool all_materials = given("particle_youngs_modulus") && given("particle_poisson_ratio") &&
+                             given("substrate_youngs_modulus") && given("substrate_poisson_ratio");
+  // To fit the radius, part of the materials is an error naming the rest; beside a radius, only
+  // a whole E* is compared with the fit.
+  const bool modulus_given = given("effective_modulus") || some_materials;
   const std::string modulus_source =
       given("effective_modulus") ? "metadata effective_modulus" : "the materials' metadata";
   const auto known_modulus = [&] {
@@ -465,7 +470,7 @@ FitOutput fit_hertz(const Table& table, const FitSettings& settings) {
   } else {
     std::string note = "E* fitted with the radius R = " + detail::format_number(fixed * 1e6) +
                        " um fixed (metadata radius)";
-    if (modulus_given) {
+    if (given("effective_modulus") || all_materials) {
       const double expected = known_modulus();
       note += "; E* from " + modulus_source + ": " + detail::format_number(expected * 1e-9) +
               " GPa, fitted / that = " + detail::format_number(v[0] / expected);

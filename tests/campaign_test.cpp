@@ -1,12 +1,13 @@
 #include "contactcal/fit/campaign.h"
 
 #include <gtest/gtest.h>
+#include <unistd.h>
 
+#include <cmath>
 #include <filesystem>
 #include <fstream>
 #include <iterator>
 #include <typeinfo>
-#include <unistd.h>
 
 #include "contactcal/contact/error.h"
 
@@ -63,8 +64,18 @@ TEST(Campaign, MalformedCampaignsGetOneMessageEach) {
       error_of("{\"fits\": [{\"name\": \"a\", \"model\": \"rolling\", \"files\": [\"x.csv\"], "
                "\"lamda\": \"a\", \"_why\": \"a comment\"}]}"),
       ": fits[0]: unknown key \"lamda\"; expected one of name, model, title, files, lambda, "
-      "pull_off, start, bounds, max_iterations, columns, chapter (or a comment, a key "
+      "pull_off, start, bounds, max_iterations, loss, loss_scale, columns, chapter (or a comment, "
+      "a key "
       "beginning with _)");
+  EXPECT_EQ(
+      error_of("{\"fits\": [{\"name\": \"a\", \"model\": \"coulomb\", \"files\": [\"x.csv\"], "
+               "\"loss_scale\": 1e-6}]}"),
+      ": fits[0] (a).loss_scale: a scale of the robust loss needs \"loss\": \"huber\" or "
+      "\"cauchy\"");
+  EXPECT_EQ(
+      error_of("{\"fits\": [{\"name\": \"a\", \"model\": \"coulomb\", \"files\": [\"x.csv\"], "
+               "\"loss\": \"l1\"}]}"),
+      ": fits[0] (a).loss: expected none, huber or cauchy, found \"l1\"");
   EXPECT_EQ(error_of("{\"fits\": [], \"parameter\": {}}"),
             ": unknown key \"parameter\"; expected one of fits, comparisons, parameters, "
             "bed_parameters (or a comment, a key beginning with _)");
@@ -81,6 +92,27 @@ TEST(Campaign, StartAndBoundsAreCheckedWhenRead) {
   EXPECT_EQ(error_of("{\"fits\": [{\"name\": \"a\", \"model\": \"frenkel\", \"files\": [\"x.csv\"], "
                      "\"start\": {\"tau\": \"600 s\"}}]}"),
             ": fits[0].start.tau: expected a number (SI), found \"600 s\"");
+}
+
+TEST(Campaign, ARobustLossIsReadIntoTheFitsOptions) {
+  // The campaign's "loss" and "loss_scale" are calibrate fit's --loss and --loss-scale.
+  const auto dir =
+      std::filesystem::path(::testing::TempDir()) / ("campaign_loss_" + std::to_string(::getpid()));
+  std::filesystem::create_directories(dir);
+  std::filesystem::copy_file(CONTACTCAL_SOURCE_DIR "/data/sets/sliding_untreated.csv",
+                             dir / "sliding.csv",
+                             std::filesystem::copy_options::overwrite_existing);
+  std::ofstream(dir / "c.json")
+      << "{\"fits\": [{\"name\": \"a\", \"model\": \"coulomb\", \"files\": [\"sliding.csv\"], "
+         "\"loss\": \"cauchy\", \"loss_scale\": 2e-6}, {\"name\": \"b\", \"model\": \"coulomb\", "
+         "\"files\": [\"sliding.csv\"], \"loss\": \"huber\"}]}";
+  const Campaign c = read_campaign(dir / "c.json");
+  ASSERT_EQ(c.fits.size(), 2u);
+  EXPECT_EQ(c.fits[0].settings.options.loss, RobustLoss::cauchy);
+  EXPECT_EQ(c.fits[0].settings.options.loss_scale, 2e-6);
+  EXPECT_EQ(c.fits[1].settings.options.loss, RobustLoss::huber);
+  EXPECT_TRUE(std::isnan(c.fits[1].settings.options.loss_scale));  // from the data
+  std::filesystem::remove_all(dir);
 }
 
 TEST(Campaign, ColumnMappingsAreReadAndChecked) {

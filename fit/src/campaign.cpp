@@ -140,7 +140,7 @@ Campaign parse_campaign(const std::string& text, const std::filesystem::path& pa
     if (!f.is_object()) throw InputError(at + ": expected an object");
     refuse_unknown_keys(f, at,
                         {"name", "model", "title", "files", "lambda", "pull_off", "start", "bounds",
-                         "max_iterations", "columns", "chapter"});
+                         "max_iterations", "loss", "loss_scale", "columns", "chapter"});
     CampaignFit fit;
     fit.name = text_of(f, "name", at);
     // The name is the file name of the fit's curve and plots: "../x" wrote beside the results.
@@ -194,6 +194,29 @@ Campaign parse_campaign(const std::string& text, const std::filesystem::path& pa
                            range.dump());
         fit.settings.options.bounds[name] = {range[0].get<double>(), range[1].get<double>()};
       }
+    }
+    // A robust loss, as calibrate fit --loss and --loss-scale (FitOptions).
+    if (f.contains("loss")) {
+      const std::string loss = text_of(f, "loss", at);
+      if (loss == "huber")
+        fit.settings.options.loss = RobustLoss::huber;
+      else if (loss == "cauchy")
+        fit.settings.options.loss = RobustLoss::cauchy;
+      else if (loss != "none")
+        throw InputError(at + " (" + fit.name + ").loss: expected none, huber or cauchy, found \"" +
+                         loss + "\"");
+    }
+    if (f.contains("loss_scale")) {
+      if (fit.settings.options.loss == RobustLoss::none)
+        throw InputError(at + " (" + fit.name +
+                         ").loss_scale: a scale of the robust loss needs "
+                         "\"loss\": \"huber\" or \"cauchy\"");
+      if (!f["loss_scale"].is_number() || !(f["loss_scale"].get<double>() > 0.0))
+        throw InputError(at + " (" + fit.name +
+                         ").loss_scale: expected a residual size > 0 (the "
+                         "data's SI unit, or sigmas when the data carry them), found " +
+                         f["loss_scale"].dump());
+      fit.settings.options.loss_scale = f["loss_scale"].get<double>();
     }
     if (f.contains("max_iterations")) {
       if (!f["max_iterations"].is_number_integer() || f["max_iterations"].get<long>() < 1)

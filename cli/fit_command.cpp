@@ -139,9 +139,7 @@ FitSettings fit_settings(const std::string& lambda, bool pull_off, const std::st
   FitSettings settings;
   settings.lambda = lambda;
   settings.pull_off = pull_off;
-  if (loss == "huber") settings.options.loss = RobustLoss::huber;
-  else if (loss == "cauchy") settings.options.loss = RobustLoss::cauchy;
-  else if (loss != "none") throw InputError("--loss: expected none, huber or cauchy, found \"" + loss + "\"");
+  settings.options.loss = robust_loss_named(loss, "--loss");
   if (!std::isnan(loss_scale)) {
     if (loss == "none")
       throw InputError("--loss-scale " + detail::format_number(loss_scale) +

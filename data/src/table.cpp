@@ -167,9 +167,9 @@ Table parse_lines(io::LineReader& reader, const std::string& source, const Colum
     const double before = added ? si : table.metadata_si.at(entry.key);
     if (!(std::abs(si - before) <= 1e-12 * std::abs(before)))
       throw InputError(at(entry.line, 1) + ": metadata " + entry.key + " is given again, as " +
-                       entry.value + " " + entry.unit.text + " (line " +
-                       std::to_string(first->second.line) + ": " + first->second.value + " " +
-                       first->second.unit.text + "): expected one value");
+                       entry.value + unit_suffix(entry.unit.text) + " (line " +
+                       std::to_string(first->second.line) + ": " + first->second.value +
+                       unit_suffix(first->second.unit.text) + "): expected one value");
     table.metadata_si[entry.key] = si;
     table.metadata_unit[entry.key] = entry.unit;
   };

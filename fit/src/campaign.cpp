@@ -196,16 +196,9 @@ Campaign parse_campaign(const std::string& text, const std::filesystem::path& pa
       }
     }
     // A robust loss, as calibrate fit --loss and --loss-scale (FitOptions).
-    if (f.contains("loss")) {
-      const std::string loss = text_of(f, "loss", at);
-      if (loss == "huber")
-        fit.settings.options.loss = RobustLoss::huber;
-      else if (loss == "cauchy")
-        fit.settings.options.loss = RobustLoss::cauchy;
-      else if (loss != "none")
-        throw InputError(at + " (" + fit.name + ").loss: expected none, huber or cauchy, found \"" +
-                         loss + "\"");
-    }
+    if (f.contains("loss"))
+      fit.settings.options.loss =
+          robust_loss_named(text_of(f, "loss", at), at + " (" + fit.name + ").loss");
     if (f.contains("loss_scale")) {
       if (fit.settings.options.loss == RobustLoss::none)
         throw InputError(at + " (" + fit.name +

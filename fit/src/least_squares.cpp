@@ -50,6 +50,14 @@ FitProblem::FitProblem(std::string model, std::vector<FitParameter> parameters,
   }
 }
 
+RobustLoss robust_loss_named(const std::string& name, const std::string& where) {
+  if (name == "huber") return RobustLoss::huber;
+  if (name == "cauchy") return RobustLoss::cauchy;
+  if (name != "none")
+    throw InputError(where + ": expected none, huber or cauchy, found \"" + name + "\"");
+  return RobustLoss::none;
+}
+
 FitResult FitProblem::solve(const FitOptions& options) {
   const int n = static_cast<int>(parameters_.size());
   // The user's bounds and start replace the model's (names this problem lacks are for another

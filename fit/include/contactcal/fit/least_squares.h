@@ -36,6 +36,8 @@ struct FitParameter {
 void silence_solver_logging(const char* program);
 
 enum class RobustLoss { none, huber, cauchy };
+// The loss called `name` ("none", "huber" or "cauchy"); InputError prefixed by `where` otherwise.
+RobustLoss robust_loss_named(const std::string& name, const std::string& where);
 
 struct FitOptions {
   RobustLoss loss = RobustLoss::none;

@@ -357,6 +357,22 @@ TEST(FitUncertainty, SixtyEightPercentIntervalsCoverTheTrueMuAsOftenAsTheyShould
   EXPECT_LE(covered, 152);
 }
 
+TEST(FitWeights, ASigmaOfAnotherColumnThanTheFittedOneIsNamedAsUnused) {
+  // The fits weight by the fitted quantity's uncertainty: the load's is not used, and says so;
+  // the lateral force's is, and draws no warning (its 0.08 uN matches the points' scatter: the
+  // reduced chi^2 is near 1).
+  const Table table = parse_table(
+      "normal_load[uN],normal_load_sigma[uN],lateral_force[uN],lateral_force_sigma[uN]\n"
+      "10,1,3.1,0.08\n20,1,5.4,0.08\n30,1,7.7,0.08\n40,1,10.2,0.08\n",
+      "loads.csv");
+  const FitResult r = fit_model("coulomb", {table}, {}).result;
+  EXPECT_TRUE(r.weighted);
+  ASSERT_EQ(r.warnings.size(), 1u);
+  EXPECT_EQ(r.warnings[0],
+            "loads.csv: normal_load_sigma is not used: the coulomb fit weights by "
+            "the uncertainty of lateral_force only");
+}
+
 TEST(FitRobustLoss, HuberAndCauchyWithTheirDefaultScaleResistOutliersThatMoveLeastSquares) {
   // A Coulomb set (mu = 0.3, f_a = 10 uN, 200 loads 5..100 uN, normal errors of sigma = 1 uN)
   // with a spike of +30 uN on every twentieth point from the 8th (ten glitches of the sensor).

@@ -327,6 +327,7 @@ FitOutput fit_torsion(const Table& table, const FitSettings& settings) {
   FitOutput out;
   out.result = problem.solve(settings.options);
   out.set_axes("normal_load", "N", "torsion_part_of_lateral_force", "N");
+  out.data_column = "lateral_force";
   std::map<long, Series> groups;
   for (std::size_t i = 0; i < table.rows(); ++i) {
     const long degrees = std::lround(angle.values[i] * 180.0 / std::numbers::pi);
@@ -624,6 +625,15 @@ FitOutput fit_model(const std::string& model, const std::vector<Table>& tables,
   };
   for (const auto& [name, value] : settings.options.start) check(name, "--start");
   for (const auto& [name, range] : settings.options.bounds) check(name, "--bounds");
+  // The fits weight by the fitted quantity's uncertainty alone: a sigma column of another, the
+  // load's say, would read as if the fit had used it.
+  const std::string& weighting = out.data_column.empty() ? out.y_name : out.data_column;
+  for (const Table& table : tables)
+    for (const TableColumn& column : table.columns)
+      if (!column.sigma.empty() && column.name != weighting)
+        out.result.warnings.push_back(table.source + ": " + column.name +
+                                      "_sigma is not used: the " + model +
+                                      " fit weights by the uncertainty of " + weighting + " only");
   const FitResult& r = out.result;
   if (!std::isnan(r.loss_scale)) {
     const bool huber = settings.options.loss == RobustLoss::huber;

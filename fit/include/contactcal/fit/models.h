@@ -29,6 +29,9 @@ struct FitOutput {
   std::string x_name, x_unit, y_name, y_unit;  // SI units of the series
   std::vector<Series> series;
   std::vector<std::string> notes;  // e.g. the contact radius a rolling fit with lambda = a used
+  // The measured column the fit compares with, whose NAME_sigma weights it: y_name unless the
+  // plotted quantity is derived from it (torsion: from lateral_force).
+  std::string data_column;
 
   void set_axes(std::string x, std::string x_si_unit, std::string y, std::string y_si_unit) {
     x_name = std::move(x);

@@ -160,7 +160,8 @@ void add_bed_command(CLI::App& app, Action& action) {
                   "0: none; default 600)")
       ->check(CLI::NonNegativeNumber);
   sub->add_option("--set", options->sets,
-                  "override: bed.NAME=VALUE (unit optional, e.g. 5um), SLOT.NAME=VALUE (SI), "
+                  "override: bed.NAME=VALUE (unit optional, e.g. 5um), SLOT.NAME=VALUE (unit "
+                  "optional, e.g. 1.2kN/m), "
                   "SLOT.model=NAME");
   sub->footer("Bed settings (--set bed.NAME=VALUE; shown in SI units):\n" +
               settings_table<dem::BedConfig>("bed.") +

@@ -37,7 +37,8 @@ void add_export_command(CLI::App& app, Action& action) {
                   "calibrate bed, same particles, settings --set bed.NAME=VALUE, run for "
                   "bed.deposit_time_limit)");
   sub->add_option("--set", options->sets,
-                  "override: protocol.NAME=VALUE, bed.NAME=VALUE, SLOT.NAME=VALUE (SI)");
+                  "override: protocol.NAME=VALUE, bed.NAME=VALUE, SLOT.NAME=VALUE (each unit "
+                  "optional, e.g. 5GPa)");
   sub->footer("Every conversion is in docs/export.md. What the target cannot express is named "
               "in a warning with the substitute used; --strict refuses instead.");
   sub->callback([options, &action]() {

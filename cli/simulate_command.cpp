@@ -92,7 +92,7 @@ void add_protocol(CLI::App& simulate, const std::string& name, const std::string
         ->check(CLI::ExistingFile);
   sub->add_option("--set", options->sets,
                   "override: protocol.NAME=VALUE (unit optional, e.g. 100uN), SLOT.NAME=VALUE "
-                  "(SI), SLOT.model=NAME");
+                  "(unit optional, e.g. 50GPa), SLOT.model=NAME");
   sub->add_option("-o,--output", options->output, "CSV file to write (default: standard output)");
   sub->footer("Protocol settings (--set protocol.NAME=VALUE; shown in SI units):\n" +
               settings_table<Config>("protocol.") + "Time scaling: " + std::string(scaling) + "\n");

@@ -64,9 +64,8 @@ TEST(Campaign, MalformedCampaignsGetOneMessageEach) {
       error_of("{\"fits\": [{\"name\": \"a\", \"model\": \"rolling\", \"files\": [\"x.csv\"], "
                "\"lamda\": \"a\", \"_why\": \"a comment\"}]}"),
       ": fits[0]: unknown key \"lamda\"; expected one of name, model, title, files, lambda, "
-      "pull_off, start, bounds, max_iterations, loss, loss_scale, columns, chapter (or a comment, "
-      "a key "
-      "beginning with _)");
+      "pull_off, start, bounds, max_iterations, loss, loss_scale, columns, chapter (or a comment "
+      "key starting with _)");
   EXPECT_EQ(
       error_of("{\"fits\": [{\"name\": \"a\", \"model\": \"coulomb\", \"files\": [\"x.csv\"], "
                "\"loss_scale\": 1e-6}]}"),
@@ -78,7 +77,7 @@ TEST(Campaign, MalformedCampaignsGetOneMessageEach) {
       ": fits[0] (a).loss: expected none, huber or cauchy, found \"l1\"");
   EXPECT_EQ(error_of("{\"fits\": [], \"parameter\": {}}"),
             ": unknown key \"parameter\"; expected one of fits, comparisons, parameters, "
-            "bed_parameters (or a comment, a key beginning with _)");
+            "bed_parameters (or a comment key starting with _)");
   EXPECT_EQ(error_of("{\"fits\": [], \"comparisons\": [{\"title\": \"t\", \"fits\": [1]}]}"),
             ": comparisons[0].fits: expected fit names, found 1");
   EXPECT_EQ(error_of("{\"fits\": [], \"parameters\": {\"base\": \"b.json\", \"set\": {\"mu\": 1}}}"),

@@ -51,6 +51,26 @@ TEST(ParameterFile, OverridesApplyOnTopAndSwitchModels) {
   EXPECT_DOUBLE_EQ(std::get<LinearSliding<double>>(set.contact.sliding).stiffness, 2219.0);
 }
 
+TEST(ParameterFile, OverridesTakeAUnitAsProtocolSettingsDo) {
+  // Each value converted to SI by the parameter's own unit; to the last bits of the prefixes
+  // (1.2 x 1e3 is 1200 exactly, 9 x 1e-6 is not 9e-6), hence the relative 1e-15.
+  ParameterDocument doc = parse_parameter_json(kFile, "p.json");
+  apply_override(doc, "normal.k1=1.2kN/m");
+  apply_override(doc, "normal.delta_max=100nm");
+  apply_override(doc, "particle.radius=9um");
+  apply_override(doc, "particle.density=2.23g/cm^3");
+  const ParameterSet set = build_parameter_set(doc);
+  const auto& normal = std::get<LudingPlasticNormal<double>>(set.contact.normal);
+  EXPECT_NEAR(normal.k1 / 1200.0, 1.0, 1e-15);
+  EXPECT_NEAR(normal.delta_max / 100e-9, 1.0, 1e-15);
+  EXPECT_NEAR(set.particle.radius / 9e-6, 1.0, 1e-15);
+  EXPECT_NEAR(set.particle.density / 2230.0, 1.0, 1e-15);
+  // A unit of another dimension is refused; a choice stays a choice.
+  EXPECT_EQ(message_of(kFile, {"normal.k1=5um"}),
+            "--set normal.k1=5um: unit \"um\" (m) does not match the expected \"N/m\" (kg s^-2)");
+  EXPECT_EQ(message_of(kFile, {"normal.form=luding2008"}), "");
+}
+
 TEST(ParameterFile, RoundTripsThroughItsCanonicalJson) {
   const ParameterSet set = build_parameter_set(parse_parameter_json(kFile, "p.json"));
   const std::string json = parameter_set_to_json(set);
@@ -84,7 +104,8 @@ TEST(ParameterFile, BadInputGetsOneClearMessage) {
   EXPECT_EQ(message_of(kFile, {"normal.k1"}),
             "--set normal.k1: expected SLOT.NAME=VALUE, e.g. normal.k1=1200");
   EXPECT_EQ(message_of(kFile, {"particle.radius=big"}),
-            "--set particle.radius=big: expected a finite number in SI units, found \"big\"");
+            "--set particle.radius=big: expected a number (with an optional unit, e.g. 100uN), "
+            "found \"big\"");
   EXPECT_EQ(message_of(kFile, {"normal.k_max=10"}),
             "p.json with --set normal.k_max=10: normal.luding_plastic.k_max = 10 N/m must exceed "
             "k1 = 1000 N/m");

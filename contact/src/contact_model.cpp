@@ -84,6 +84,17 @@ void ContactModel<double>::resolve(const Material& material_i, const Material& m
   check_slot(sinter, "sinter");
 }
 
+std::string_view number_parameter_unit(std::string_view slot, std::string_view model_name,
+                                       std::string_view parameter) {
+  if (slot == "normal") return number_unit_by_name<NormalSlot<double>>(model_name, parameter);
+  if (slot == "adhesion") return number_unit_by_name<AdhesionSlot<double>>(model_name, parameter);
+  if (slot == "sliding") return number_unit_by_name<SlidingSlot<double>>(model_name, parameter);
+  if (slot == "rolling") return number_unit_by_name<RollingSlot<double>>(model_name, parameter);
+  if (slot == "torsion") return number_unit_by_name<TorsionSlot<double>>(model_name, parameter);
+  if (slot == "sinter") return number_unit_by_name<SinterSlot<double>>(model_name, parameter);
+  return {};
+}
+
 void set_slot(ContactModel<double>& model, std::string_view slot, std::string_view model_name,
               const NamedValues& values) {
   if (slot == "normal")

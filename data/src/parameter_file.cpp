@@ -211,19 +211,17 @@ void apply_override(ParameterDocument& doc, const std::string& assignment) {
   const std::string group = assignment.substr(0, dot);
   const std::string name = assignment.substr(dot + 1, equals - dot - 1);
   const std::string text = assignment.substr(equals + 1);
-  auto parse_number = [&]() {
-    double value = 0.0;
-    if (!parse_double(text, value))
-      throw InputError("--set " + assignment + ": expected a finite number in SI units, found \"" +
-                       text + "\"");
-    return value;
-  };
   const std::string where = "--set " + assignment;
   if (group == "particle" || group == "surface") {
     const auto& allowed = group == "particle" ? kParticleKeys : kSurfaceKeys;
     if (std::find(allowed.begin(), allowed.end(), name) == allowed.end())
       throw InputError(where + ": " + group + " has no \"" + name + "\"");
-    (group == "particle" ? doc.particle : doc.surface)[name] = parse_number();
+    // A unit as protocol and bed settings take one (8.5um); a bare number is SI.
+    const char* unit = name == "radius"           ? "m"
+                       : name == "density"        ? "kg/m^3"
+                       : name == "youngs_modulus" ? "Pa"
+                                                  : "1";
+    (group == "particle" ? doc.particle : doc.surface)[name] = parse_quantity(text, unit, where);
     return;
   }
   if (!is_slot(group))
@@ -240,6 +238,13 @@ void apply_override(ParameterDocument& doc, const std::string& assignment) {
                      ".model=NAME first");
   if (double value = 0.0; parse_double(text, value)) {
     values.numbers[name] = value;
+    values.choices.erase(name);
+    return;
+  }
+  // A number parameter given with a unit (5GPa, 1.2kN/m), as protocol settings take one.
+  if (const std::string_view unit = number_parameter_unit(group, doc.slot_models[group], name);
+      !unit.empty()) {
+    values.numbers[name] = parse_quantity(text, unit, where);
     values.choices.erase(name);
     return;
   }

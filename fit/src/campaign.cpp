@@ -118,7 +118,7 @@ void refuse_unknown_keys(const json& object, const std::string& at,
     std::string list;
     for (const auto name : known) list += (list.empty() ? "" : ", ") + std::string(name);
     throw InputError(at + ": unknown key \"" + key + "\"; expected one of " + list +
-                     " (or a comment, a key beginning with _)");
+                     " (or a comment key starting with _)");
   }
 }
 }  // namespace

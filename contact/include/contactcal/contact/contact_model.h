@@ -431,6 +431,11 @@ inline constexpr std::array<std::string_view, 6> kSlotNames{"normal",  "adhesion
                                                             "rolling", "torsion",  "sinter"};
 
 // Builds the sub-model `model_name` of `slot` from the values a file gave for it.
+// The SI unit of the number parameter `parameter` of sub-model `model_name` of `slot`; empty
+// when the slot, the sub-model or such a number parameter does not exist.
+std::string_view number_parameter_unit(std::string_view slot, std::string_view model_name,
+                                       std::string_view parameter);
+
 void set_slot(ContactModel<double>& model, std::string_view slot, std::string_view model_name,
               const NamedValues& values);
 

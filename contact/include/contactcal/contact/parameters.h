@@ -227,6 +227,26 @@ Variant make_by_name(std::string_view name, const NamedValues& values, std::stri
   }
 }
 
+// The SI unit of the number parameter `parameter` of the alternative of Variant named `name`;
+// empty when there is no such alternative or number parameter (a choice, a typo).
+template <class Variant, std::size_t I = 0>
+std::string_view number_unit_by_name(std::string_view name, std::string_view parameter) {
+  if constexpr (I < std::variant_size_v<Variant>) {
+    using Alternative = std::variant_alternative_t<I, Variant>;
+    if (Alternative::model_name != name)
+      return number_unit_by_name<Variant, I + 1>(name, parameter);
+    std::string_view unit;
+    Alternative model;
+    Alternative::visit(model, [&](const auto& info, const auto&) {
+      if constexpr (std::is_same_v<std::decay_t<decltype(info)>, ParameterInfo>)
+        if (info.name == parameter) unit = info.unit;
+    });
+    return unit;
+  } else {
+    return {};
+  }
+}
+
 template <class Variant>
 std::string_view model_name_of(const Variant& slot) {
   return std::visit([](const auto& model) { return std::decay_t<decltype(model)>::model_name; },

@@ -181,10 +181,27 @@ TEST(FitHertz, TheProbeOnFusedQuartzGivesTheModulusOrTheRadiusOfItsHeader) {
   EXPECT_EQ(partial.result.values[0], e);
   EXPECT_EQ(partial.notes,
             std::vector<std::string>{"E* fitted with the radius R = 9 um fixed (metadata radius)"});
-  EXPECT_THROW(
-      fit_model("hertz", {read_table(fused_quartz_with("# particle_youngs_modulus[GPa]: 71\n"))},
-                settings),
-      InputError);
+  const std::string partial_file = fused_quartz_with("# particle_youngs_modulus[GPa]: 71\n");
+  try {
+    fit_model("hertz", {read_table(partial_file)}, settings);
+    ADD_FAILURE() << "part of the materials fitted a radius";
+  } catch (const InputError& error) {
+    EXPECT_EQ(std::string(error.what()),
+              partial_file +
+                  ": missing metadata line \"# substrate_youngs_modulus[UNIT]: VALUE\" "
+                  "(Pa or a prefixed unit)");
+  }
+  // A non-positive E* given is refused at its line.
+  const std::string negative_file = fused_quartz_with("# effective_modulus[GPa]: -36\n");
+  try {
+    fit_model("hertz", {read_table(negative_file)}, settings);
+    ADD_FAILURE() << "a negative E* fitted a radius";
+  } catch (const InputError& error) {
+    EXPECT_EQ(std::string(error.what()),
+              negative_file +
+                  ":3:1: hertz: E* from metadata effective_modulus: expected > 0, "
+                  "found -3.6e+10 Pa");
+  }
   // Both given: the radius is the fixed one, and the note compares the fit with the given E*.
   const FitOutput both = fit_model(
       "hertz",

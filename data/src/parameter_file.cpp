@@ -59,6 +59,13 @@ std::map<std::string, double> read_numbers(const json& object, const std::string
 const std::vector<std::string> kParticleKeys{"radius", "density", "youngs_modulus",
                                              "poisson_ratio"};
 const std::vector<std::string> kSurfaceKeys{"youngs_modulus", "poisson_ratio"};
+// The SI unit of each of those keys (for an override given with a unit).
+std::string_view material_key_unit(std::string_view key) {
+  if (key == "radius") return "m";
+  if (key == "density") return "kg/m^3";
+  if (key == "youngs_modulus") return "Pa";
+  return "1";  // poisson_ratio
+}
 
 bool is_slot(const std::string& key) {
   for (auto slot : kSlotNames)
@@ -217,11 +224,8 @@ void apply_override(ParameterDocument& doc, const std::string& assignment) {
     if (std::find(allowed.begin(), allowed.end(), name) == allowed.end())
       throw InputError(where + ": " + group + " has no \"" + name + "\"");
     // A unit as protocol and bed settings take one (8.5um); a bare number is SI.
-    const char* unit = name == "radius"           ? "m"
-                       : name == "density"        ? "kg/m^3"
-                       : name == "youngs_modulus" ? "Pa"
-                                                  : "1";
-    (group == "particle" ? doc.particle : doc.surface)[name] = parse_quantity(text, unit, where);
+    (group == "particle" ? doc.particle : doc.surface)[name] =
+        parse_quantity(text, material_key_unit(name), where);
     return;
   }
   if (!is_slot(group))

@@ -408,8 +408,14 @@ FitOutput fit_hertz(const Table& table, const FitSettings& settings) {
     const double e = given("effective_modulus") ? table.metadata_number("effective_modulus", "Pa")
                                                 : material_modulus(table, "substrate");
     if (!(e > 0.0))
-      throw InputError(table.source + ": hertz: E* from " + modulus_source +
-                       ": expected > 0, found " + detail::format_number(e) + " Pa");
+      // The line where one line gives it; from the materials, both bodies' lines share it.
+      throw InputError(
+          table.source +
+          (given("effective_modulus")
+               ? ":" + std::to_string(table.metadata_line.at("effective_modulus")) + ":1"
+               : std::string()) +
+          ": hertz: E* from " + modulus_source + ": expected > 0, found " +
+          detail::format_number(e) + " Pa");
     return e;
   };
   // The radius, when given, is the fixed one (a file may carry the materials as well).
